@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(volcast VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(VolcastOptions)
+include(VolcastWarnings)
+include(VolcastSanitizers)
+include(VolcastDependencies)
+include(VolcastCuda)
+
+enable_testing()
+
+add_subdirectory(src)
+add_subdirectory(testing)
+add_subdirectory(apps/volcast)
+if(VOLCAST_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(VOLCAST_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+message(STATUS "volcast: CUDA backend ${VOLCAST_HAVE_CUDA}")

@@ -1,0 +1,59 @@
+#include "arg_parsing.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "volcast/error.h"
+#include "volcast/render_options.h"
+
+namespace volcast::cli {
+
+std::vector<double> parseNumberList(const std::string& flag, const std::string& text,
+                                    size_t minCount, size_t maxCount) {
+  std::vector<double> out;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    const size_t comma = text.find(',', pos);
+    const std::string item =
+        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v)) {
+      throw Error(ErrorKind::Usage,
+                  flag + ": expected " + std::to_string(minCount) +
+                      (maxCount > minCount ? "-" + std::to_string(maxCount) : "") +
+                      " comma-separated numbers, found '" + text + "'");
+    }
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (out.size() < minCount || out.size() > maxCount) {
+    throw Error(ErrorKind::Usage, flag + ": expected " + std::to_string(minCount) +
+                                      (maxCount > minCount ? "-" + std::to_string(maxCount) : "") +
+                                      " numbers, found " + std::to_string(out.size()) + " in '" +
+                                      text + "'");
+  }
+  return out;
+}
+
+std::array<int, 2> parseSize(const std::string& flag, const std::string& text) {
+  const size_t x = text.find('x');
+  auto parseSide = [&](const std::string& s) {
+    char* end = nullptr;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || end != s.c_str() + s.size() || v < 1 || v > RenderOptions::kMaxImageSide) {
+      throw Error(ErrorKind::Usage, flag + ": expected WxH with each side in 1.." +
+                                        std::to_string(RenderOptions::kMaxImageSide) + ", found '" +
+                                        text + "'");
+    }
+    return int(v);
+  };
+  if (x == std::string::npos) {
+    const int s = parseSide(text);
+    return {s, s};
+  }
+  return {parseSide(text.substr(0, x)), parseSide(text.substr(x + 1))};
+}
+
+}  // namespace volcast::cli

@@ -1,0 +1,149 @@
+// volcast render: one image of a volume to PNG.
+#include <cstdio>
+#include <filesystem>
+
+#include "arg_parsing.h"
+#include "commands.h"
+#include "volcast/error.h"
+#include "volcast/io.h"
+#include "volcast/renderer.h"
+#include "volume_source.h"
+
+namespace volcast::cli {
+
+namespace {
+
+struct RenderArgs {
+  VolumeSourceArgs source;
+  std::string output = "volcast.png";
+  std::string tf = "ct-soft-bone";
+  std::string window, size = "512x512", camera = "30,20", background, light;
+  std::string mode = "dvr", backend = "auto", ess = "none";
+  double iso = std::numeric_limits<double>::quiet_NaN();
+  float step = 0.5f, termination = 0.99f, fov = 30.0f;
+  int threads = 0, bits = 8, k = 4;
+  bool jitter = false, noShading = false, ortho = false, stats = false;
+};
+
+Backend parseBackend(const std::string& s) {
+  if (s == "cpu") return Backend::Cpu;
+  if (s == "cuda") return Backend::Cuda;
+  if (s == "auto") return Backend::Auto;
+  throw Error(ErrorKind::Usage, "--backend: expected cpu|cuda|auto, found '" + s + "'");
+}
+
+int runRender(const RenderArgs& a) {
+  RenderOptions o;
+  const auto sz = parseSize("--size", a.size);
+  o.width = sz[0];
+  o.height = sz[1];
+  o.stepVoxels = a.step;
+  o.terminationAlpha = a.termination;
+  o.threads = a.threads;
+  o.jitter = a.jitter;
+  o.shading = !a.noShading;
+  o.regionSize = a.k;
+  const auto mode = parseRenderMode(a.mode);
+  if (!mode) throw Error(ErrorKind::Usage, "--mode: expected dvr|mip|iso, found '" + a.mode + "'");
+  o.mode = *mode;
+  const auto ess = parseEssMode(a.ess);
+  if (!ess) {
+    throw Error(ErrorKind::Usage,
+                "--ess: expected none|corners|conservative, found '" + a.ess + "'");
+  }
+  o.ess = *ess;
+  if (!a.background.empty()) {
+    const auto b = parseNumberList("--background", a.background, 3, 4);
+    o.background = {float(b[0]), float(b[1]), float(b[2]), b.size() > 3 ? float(b[3]) : 1.0f};
+  }
+  if (!a.light.empty()) {
+    const auto l = parseNumberList("--light", a.light, 3, 3);
+    o.lightDirection = std::array<float, 3>{float(l[0]), float(l[1]), float(l[2])};
+  }
+  o.validate();  // refuse bad options before loading a large volume
+  const auto cam = parseNumberList("--camera", a.camera, 2, 3);
+  if (cam.size() == 3 && !(cam[2] > 0)) {
+    throw Error(ErrorKind::Usage,
+                "--camera: distance must be positive, found " + std::to_string(cam[2]));
+  }
+
+  TransferFunction tf = TransferFunction::fromSpec(a.tf);
+  if (!a.window.empty()) {
+    const auto w = parseNumberList("--window", a.window, 2, 2);
+    if (!(w[1] > w[0])) throw Error(ErrorKind::Usage, "--window: expected lo,hi with hi > lo");
+    tf.window = std::pair<float, float>{float(w[0]), float(w[1])};
+  }
+  std::unique_ptr<Renderer> renderer = Renderer::create(parseBackend(a.backend));
+
+  std::shared_ptr<Volume> volume = loadVolumeSource(a.source);
+  if (o.mode == RenderMode::Iso) {
+    // Default iso value: the middle of the TF window.
+    const auto [lo, hi] = tf.resolveWindow(*volume);
+    o.isoValue = std::isnan(a.iso) ? 0.5f * (lo + hi) : float(a.iso);
+  }
+  const Camera camera =
+      Camera::orbit(*volume, float(cam[0]), float(cam[1]), cam.size() > 2 ? float(cam[2]) : 1.0f,
+                    a.ortho ? Projection::Orthographic : Projection::Perspective, a.fov);
+  renderer->setVolume(volume);
+  RenderStats stats;
+  const Image image = renderer->render(camera, tf, o, &stats);
+  writePng(a.output, image, a.bits);
+  const std::string path = std::filesystem::absolute(a.output).string();
+  std::printf("wrote %s\n  image %dx%d, backend %s (%s, %d threads), render %.1f ms\n",
+              path.c_str(), o.width, o.height, stats.backend.c_str(), stats.device.c_str(),
+              stats.threads, stats.totalMs);
+  if (a.stats) {
+    std::printf(
+        "  volume %s %lldx%lldx%lld %s; samples %llu (%.1f M/s); stage 1 %.2f ms, stage 2 %.2f "
+        "ms\n",
+        volume->source.c_str(), (long long)volume->dims().x, (long long)volume->dims().y,
+        (long long)volume->dims().z, std::string(toString(volume->type())).c_str(),
+        (unsigned long long)stats.samples, stats.samples / (stats.stage2Ms * 1e3), stats.stage1Ms,
+        stats.stage2Ms);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app, CommandAction& action) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG image");
+  addVolumeSourceOptions(*cmd, args->source);
+  cmd->add_option("-o,--output", args->output, "Output PNG path")->capture_default_str();
+  cmd->add_option("--tf", args->tf,
+                  "Transfer function: a preset (grayscale, ct-bone, ct-soft-bone, mri, cool-warm) "
+                  "or a JSON file")
+      ->capture_default_str();
+  cmd->add_option("--window", args->window,
+                  "Value window lo,hi of the TF (default: the volume's range)");
+  cmd->add_option("--size", args->size, "Image size WxH (or N for NxN)")->capture_default_str();
+  cmd->add_option("--camera", args->camera,
+                  "Orbit camera AZ,EL[,DIST] in degrees; DIST 1 frames the volume")
+      ->capture_default_str();
+  cmd->add_option("--fov", args->fov, "Vertical field of view in degrees")->capture_default_str();
+  cmd->add_flag("--ortho", args->ortho, "Orthographic projection");
+  cmd->add_option("--step", args->step, "Sample distance in voxels (of the smallest spacing)")
+      ->capture_default_str();
+  cmd->add_option("--termination", args->termination, "Early ray termination alpha (1 = off)")
+      ->capture_default_str();
+  cmd->add_option("--mode", args->mode, "dvr | mip | iso")->capture_default_str();
+  cmd->add_option("--iso", args->iso, "Isosurface value in stored units (default: mid-window)");
+  cmd->add_flag("--no-shading", args->noShading, "Disable gradient shading");
+  cmd->add_option("--light", args->light,
+                  "Light direction x,y,z in world space (default: headlight)");
+  cmd->add_option("--background", args->background, "Background r,g,b[,a] in [0,1]");
+  cmd->add_option("--backend", args->backend, "cpu | cuda | auto")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "CPU threads (0 = all)")->capture_default_str();
+  cmd->add_flag("--jitter", args->jitter, "Jitter ray starts per pixel (against wood-grain)");
+  cmd->add_option("--ess", args->ess, "Empty-space skipping: none | corners | conservative")
+      ->capture_default_str();
+  cmd->add_option("--k", args->k, "Region size k: work lists per k x k pixels")
+      ->capture_default_str();
+  cmd->add_option("--bits", args->bits, "PNG bit depth 8 (sRGB) or 16 (linear)")
+      ->check(CLI::IsMember({8, 16}));
+  cmd->add_flag("--stats", args->stats, "Print samples and stage times");
+  cmd->callback([&action, args] { action = [args] { return runRender(*args); }; });
+}
+
+}  // namespace volcast::cli

@@ -1,0 +1,69 @@
+#include "volume_source.h"
+
+#include <cstdio>
+
+#include "arg_parsing.h"
+#include "volcast/error.h"
+#include "volcast/io.h"
+#include "volcast_testing/procedural.h"
+
+namespace volcast::cli {
+
+void addVolumeSourceOptions(CLI::App& cmd, VolumeSourceArgs& a) {
+  cmd.add_option("FILE", a.file, "Volume file (omit for the built-in 3D Shepp-Logan phantom)");
+  cmd.add_option("--format", a.format, "Force the file format instead of detecting it");
+  cmd.add_option("--dims", a.dims, "Raw files: dimensions X,Y,Z");
+  cmd.add_option("--type", a.type, "Raw files: voxel type u8|u16|i16|f32");
+  cmd.add_option("--spacing", a.spacing, "Raw files: voxel spacing X,Y,Z (default 1,1,1)");
+  cmd.add_option("--endian", a.endian, "Raw files: little|big")
+      ->check(CLI::IsMember({"little", "big"}));
+  cmd.add_option("--header-bytes", a.headerBytes, "Raw files: bytes to skip before the voxels");
+  cmd.add_option("--demo-size", a.demoSize, "Edge length of the demo phantom")
+      ->check(CLI::Range(8, 1024));
+}
+
+std::shared_ptr<Volume> loadVolumeSource(const VolumeSourceArgs& a) {
+  std::shared_ptr<Volume> v;
+  if (a.file.empty()) {
+    v = std::make_shared<Volume>(testing::sheppLogan(a.demoSize));
+  } else {
+    LoadOptions opt;
+    if (!a.format.empty()) opt.format = a.format;
+    if (!a.dims.empty() || !a.type.empty()) {
+      if (a.dims.empty() || a.type.empty()) {
+        throw Error(ErrorKind::Usage, "raw volumes need both --dims X,Y,Z and --type");
+      }
+      RawParams raw;
+      const auto d = parseNumberList("--dims", a.dims, 3, 3);
+      for (double x : d) {
+        if (x != double(int64_t(x))) {
+          throw Error(ErrorKind::Usage, "--dims: expected whole numbers, found '" + a.dims + "'");
+        }
+      }
+      raw.dims = {int64_t(d[0]), int64_t(d[1]), int64_t(d[2])};
+      const auto t = parseVoxelType(a.type);
+      if (!t)
+        throw Error(ErrorKind::Usage, "--type: expected u8|u16|i16|f32, found '" + a.type + "'");
+      raw.type = *t;
+      if (!a.spacing.empty()) {
+        const auto s = parseNumberList("--spacing", a.spacing, 3, 3);
+        for (int i = 0; i < 3; ++i) {
+          if (!(s[i] > 0)) throw Error(ErrorKind::Usage, "--spacing: expected positive values");
+          raw.spacing[i] = float(s[i]);
+        }
+      }
+      raw.endian = a.endian == "big" ? Endian::Big : Endian::Little;
+      raw.headerBytes = a.headerBytes;
+      opt.raw = raw;
+    }
+    v = std::make_shared<Volume>(loadVolume(a.file, opt));
+  }
+  if (const uint64_t bad = v->replaceNonFinite()) {
+    std::fprintf(
+        stderr, "volcast: warning: %s: %llu NaN/Inf voxels treated as empty (set to the minimum)\n",
+        v->source.c_str(), (unsigned long long)bad);
+  }
+  return v;
+}
+
+}  // namespace volcast::cli

@@ -1,0 +1,7 @@
+file(GLOB VOLCAST_BENCH_SOURCES CONFIGURE_DEPENDS cpu_*.cpp)
+foreach(src ${VOLCAST_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench_${name} ${src})
+  set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  target_link_libraries(bench_${name} PRIVATE volcast::volcast volcast_testing volcast_warnings)
+endforeach()

@@ -1,0 +1,35 @@
+// A linear-light float RGBA image, row 0 at the top.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace volcast {
+
+class Image {
+ public:
+  Image() = default;
+  Image(int width, int height)
+      : width_(width), height_(height), rgba_(std::size_t(width) * height * 4) {}
+
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+  float* data() noexcept { return rgba_.data(); }
+  const float* data() const noexcept { return rgba_.data(); }
+  std::array<float, 4> at(int x, int y) const noexcept {
+    const float* p = &rgba_[(std::size_t(y) * width_ + x) * 4];
+    return {p[0], p[1], p[2], p[3]};
+  }
+  std::size_t floatCount() const noexcept { return rgba_.size(); }
+
+ private:
+  int width_ = 0, height_ = 0;
+  std::vector<float> rgba_;
+};
+
+// sRGB encoding of a linear value in [0,1] (8-bit PNG output is sRGB-encoded).
+float linearToSrgb(float v) noexcept;
+float srgbToLinear(float v) noexcept;
+
+}  // namespace volcast

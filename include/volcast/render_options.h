@@ -1,0 +1,43 @@
+// How to render: step, termination, shading, light, background, mode, skipping, threads.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string_view>
+
+namespace volcast {
+
+enum class RenderMode { Dvr, Mip, Iso };
+// Empty-space skipping: none; the seed's corner-ray approximation; conservative (exact image).
+enum class EssMode { None, Corners, Conservative };
+
+struct RenderOptions {
+  int width = 512;
+  int height = 512;
+  float stepVoxels = 0.5f;         // sample distance in units of the smallest voxel spacing
+  float terminationAlpha = 0.99f;  // early ray termination threshold; 1 disables it
+  RenderMode mode = RenderMode::Dvr;
+  float isoValue = 0.0f;  // stored-value units (iso mode)
+  bool shading = true;
+  float ambient = 0.25f, diffuse = 0.7f, specular = 0.35f, shininess = 32.0f;
+  std::optional<std::array<float, 3>> lightDirection;  // world, towards the light; none = headlight
+  std::array<float, 4> background{0, 0, 0, 1};         // straight (not premultiplied) RGBA
+  bool jitter = false;  // deterministic per-pixel offset of the ray start
+  unsigned jitterSeed = 0;
+  EssMode ess = EssMode::None;
+  int regionSize = 4;  // k: regions of k x k pixels share one segment list
+  int tileWidth = 32, tileHeight = 4;
+  int threads = 0;       // CPU threads; 0 = all hardware threads
+  int tableSize = 1024;  // entries in the baked TF table
+
+  static constexpr int kMaxImageSide = 16384;
+  // Throws Error(Usage) naming the field when a value is out of range.
+  void validate() const;
+};
+
+std::string_view toString(RenderMode m) noexcept;
+std::string_view toString(EssMode m) noexcept;
+std::optional<RenderMode> parseRenderMode(std::string_view s) noexcept;
+std::optional<EssMode> parseEssMode(std::string_view s) noexcept;
+
+}  // namespace volcast

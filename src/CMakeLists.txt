@@ -1,0 +1,52 @@
+# Layering (enforced by target links): core <- model, accel, cpu, io <- api; cuda <- core only.
+
+# core: header-only, host + device.
+add_library(volcast_core INTERFACE)
+target_include_directories(volcast_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(volcast_core INTERFACE cxx_std_20)
+
+# model: the public types of include/volcast and the frame set-up both backends share.
+file(GLOB VOLCAST_MODEL_SOURCES CONFIGURE_DEPENDS model/*.cpp)
+add_library(volcast_model STATIC ${VOLCAST_MODEL_SOURCES})
+target_include_directories(volcast_model PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(volcast_model PUBLIC volcast_core PRIVATE nlohmann_json::nlohmann_json
+                      volcast_warnings)
+
+# io: one file per format.
+file(GLOB VOLCAST_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
+add_library(volcast_io STATIC ${VOLCAST_IO_SOURCES})
+target_link_libraries(volcast_io PUBLIC volcast_model PRIVATE PNG::PNG ZLIB::ZLIB volcast_warnings)
+include(${CMAKE_CURRENT_SOURCE_DIR}/io/optional_formats.cmake OPTIONAL)
+
+# accel: min-max octree, opacity range table, work-list builder (stage 1).
+file(GLOB VOLCAST_ACCEL_SOURCES CONFIGURE_DEPENDS accel/*.cpp)
+add_library(volcast_accel STATIC ${VOLCAST_ACCEL_SOURCES})
+target_link_libraries(volcast_accel PUBLIC volcast_model volcast_core PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
+
+# cpu: the reference renderer.
+file(GLOB VOLCAST_CPU_SOURCES CONFIGURE_DEPENDS cpu/*.cpp)
+add_library(volcast_cpu STATIC ${VOLCAST_CPU_SOURCES})
+target_link_libraries(volcast_cpu PUBLIC volcast_model volcast_core PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
+
+# cuda: the only folder that includes CUDA headers.
+if(VOLCAST_HAVE_CUDA)
+  file(GLOB VOLCAST_CUDA_SOURCES CONFIGURE_DEPENDS cuda/*.cu cuda/*.cpp)
+  add_library(volcast_cuda STATIC ${VOLCAST_CUDA_SOURCES})
+  target_link_libraries(volcast_cuda PUBLIC volcast_core CUDA::cudart PRIVATE volcast_warnings)
+  set_target_properties(volcast_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF
+                                                POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(volcast_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+endif()
+
+# api: Renderer::create(Backend); the edge where backends meet the public types.
+file(GLOB VOLCAST_API_SOURCES CONFIGURE_DEPENDS api/*.cpp)
+add_library(volcast_api STATIC ${VOLCAST_API_SOURCES})
+target_link_libraries(volcast_api PUBLIC volcast_model volcast_io
+                      PRIVATE volcast_cpu volcast_accel OpenMP::OpenMP_CXX volcast_warnings)
+if(VOLCAST_HAVE_CUDA)
+  target_link_libraries(volcast_api PRIVATE volcast_cuda)
+  target_compile_definitions(volcast_api PRIVATE VOLCAST_WITH_CUDA=1)
+else()
+  target_compile_definitions(volcast_api PRIVATE VOLCAST_WITH_CUDA=0)
+endif()
+add_library(volcast::volcast ALIAS volcast_api)

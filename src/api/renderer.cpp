@@ -1,0 +1,44 @@
+#include "volcast/renderer.h"
+
+#include "api/cpu_backend.h"
+#include "volcast/error.h"
+
+#if VOLCAST_WITH_CUDA
+#include "api/cuda_backend.h"
+#endif
+
+namespace volcast {
+
+bool cudaBackendBuilt() noexcept {
+  return VOLCAST_WITH_CUDA != 0;
+}
+
+bool cudaDeviceAvailable() noexcept {
+#if VOLCAST_WITH_CUDA
+  return cudaDeviceCount() > 0;
+#else
+  return false;
+#endif
+}
+
+std::unique_ptr<Renderer> Renderer::create(Backend backend) {
+  switch (backend) {
+    case Backend::Cpu:
+      return makeCpuRenderer();
+    case Backend::Cuda:
+#if VOLCAST_WITH_CUDA
+      if (cudaDeviceAvailable()) return makeCudaRenderer();
+      throw Error(ErrorKind::Runtime, "--backend cuda: no CUDA device is present");
+#else
+      throw Error(
+          ErrorKind::Usage,
+          "--backend cuda: this build has no CUDA backend (configure with VOLCAST_CUDA=ON)");
+#endif
+    case Backend::Auto:
+      if (cudaDeviceAvailable()) return create(Backend::Cuda);
+      return makeCpuRenderer();
+  }
+  return makeCpuRenderer();
+}
+
+}  // namespace volcast

@@ -1,0 +1,23 @@
+// Turns the public types into the plain-data frame description both backends render from.
+#pragma once
+
+#include <vector>
+
+#include "core/frame.h"
+#include "volcast/camera.h"
+#include "volcast/render_options.h"
+#include "volcast/transfer_function.h"
+#include "volcast/volume.h"
+
+namespace volcast {
+
+core::FrameParams makeFrameParams(const Volume& volume, const Camera& camera,
+                                  const TransferFunction& tf, const RenderOptions& options);
+
+// The TF baked for this frame's mode: premultiplied, opacity corrected for the step (DVR),
+// uncorrected (MIP), opaque surface colour (iso). Entry i sits at window position i / (n - 1).
+std::vector<core::Vec4> bakeTransferTable(const TransferFunction& tf, const RenderOptions& options);
+
+core::CameraFrame makeCameraFrame(const Camera& camera, int width, int height);
+
+}  // namespace volcast

@@ -1,0 +1,75 @@
+#include "volcast/render_options.h"
+
+#include <cmath>
+#include <string>
+
+#include "volcast/error.h"
+
+namespace volcast {
+
+namespace {
+[[noreturn]] void bad(const std::string& field, const std::string& expected, double found) {
+  std::string f = std::to_string(found);
+  throw Error(ErrorKind::Usage,
+              "render options: " + field + ": expected " + expected + ", found " + f);
+}
+}  // namespace
+
+void RenderOptions::validate() const {
+  if (width < 1 || width > kMaxImageSide) bad("width", "1..16384", width);
+  if (height < 1 || height > kMaxImageSide) bad("height", "1..16384", height);
+  if (!(stepVoxels >= 0.01f && stepVoxels <= 64.0f)) bad("step", "0.01..64 voxels", stepVoxels);
+  if (!(terminationAlpha > 0.0f && terminationAlpha <= 1.0f)) {
+    bad("termination", "in (0, 1]", terminationAlpha);
+  }
+  if (!std::isfinite(isoValue)) bad("iso", "a finite value", isoValue);
+  for (float c : background) {
+    if (!(c >= 0.0f && c <= 1.0f)) bad("background", "components in [0, 1]", c);
+  }
+  if (regionSize < 1 || regionSize > 64) bad("region size k", "1..64", regionSize);
+  if (tileWidth < 1 || tileWidth > 256) bad("tile width", "1..256", tileWidth);
+  if (tileHeight < 1 || tileHeight > 256) bad("tile height", "1..256", tileHeight);
+  if (threads < 0 || threads > 1024) bad("threads", "0 (all) .. 1024", threads);
+  if (tableSize < 2 || tableSize > 65536) bad("table size", "2..65536", tableSize);
+  if (!(shininess >= 1.0f && shininess <= 1024.0f)) bad("shininess", "1..1024", shininess);
+}
+
+std::string_view toString(RenderMode m) noexcept {
+  switch (m) {
+    case RenderMode::Dvr:
+      return "dvr";
+    case RenderMode::Mip:
+      return "mip";
+    case RenderMode::Iso:
+      return "iso";
+  }
+  return "?";
+}
+
+std::string_view toString(EssMode m) noexcept {
+  switch (m) {
+    case EssMode::None:
+      return "none";
+    case EssMode::Corners:
+      return "corners";
+    case EssMode::Conservative:
+      return "conservative";
+  }
+  return "?";
+}
+
+std::optional<RenderMode> parseRenderMode(std::string_view s) noexcept {
+  if (s == "dvr") return RenderMode::Dvr;
+  if (s == "mip") return RenderMode::Mip;
+  if (s == "iso") return RenderMode::Iso;
+  return std::nullopt;
+}
+
+std::optional<EssMode> parseEssMode(std::string_view s) noexcept {
+  if (s == "none") return EssMode::None;
+  if (s == "corners") return EssMode::Corners;
+  if (s == "conservative") return EssMode::Conservative;
+  return std::nullopt;
+}
+
+}  // namespace volcast

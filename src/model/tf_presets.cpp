@@ -1,0 +1,68 @@
+// Built-in transfer functions. Positions are relative to the window, which defaults to the
+// volume's value range, so each preset works on 8-bit, 16-bit and float data alike.
+#include <cmath>
+
+#include "volcast/error.h"
+#include "volcast/transfer_function.h"
+
+namespace volcast {
+
+namespace {
+// Moreland's cool-warm diverging map, sampled at 9 points, with an opacity ramp.
+std::vector<ControlPoint> coolWarm() {
+  const float rgb[9][3] = {
+      {0.230f, 0.299f, 0.754f}, {0.353f, 0.472f, 0.893f}, {0.486f, 0.631f, 0.976f},
+      {0.619f, 0.744f, 0.999f}, {0.865f, 0.865f, 0.865f}, {0.958f, 0.738f, 0.627f},
+      {0.968f, 0.557f, 0.444f}, {0.902f, 0.339f, 0.267f}, {0.706f, 0.016f, 0.150f}};
+  std::vector<ControlPoint> pts;
+  for (int i = 0; i < 9; ++i) {
+    const float x = float(i) / 8.0f;
+    pts.push_back({x, rgb[i][0], rgb[i][1], rgb[i][2], i == 0 ? 0.0f : 0.02f + 0.25f * x * x});
+  }
+  return pts;
+}
+}  // namespace
+
+std::vector<std::string> TransferFunction::presetNames() {
+  return {"grayscale", "ct-bone", "ct-soft-bone", "mri", "cool-warm"};
+}
+
+TransferFunction TransferFunction::preset(const std::string& name) {
+  if (name == "grayscale") {
+    return TransferFunction(
+        {{0.0f, 0, 0, 0, 0}, {0.1f, 0.1f, 0.1f, 0.1f, 0.0f}, {1.0f, 1, 1, 1, 0.35f}}, std::nullopt,
+        name);
+  }
+  if (name == "ct-bone") {
+    return TransferFunction({{0.0f, 0, 0, 0, 0},
+                             {0.40f, 0.85f, 0.75f, 0.60f, 0.0f},
+                             {0.55f, 0.95f, 0.90f, 0.80f, 0.45f},
+                             {1.0f, 1.0f, 1.0f, 0.95f, 0.9f}},
+                            std::nullopt, name);
+  }
+  if (name == "ct-soft-bone") {
+    return TransferFunction({{0.0f, 0, 0, 0, 0},
+                             {0.12f, 0.75f, 0.35f, 0.25f, 0.0f},
+                             {0.22f, 0.85f, 0.45f, 0.35f, 0.04f},
+                             {0.32f, 0.90f, 0.60f, 0.50f, 0.02f},
+                             {0.50f, 0.95f, 0.90f, 0.80f, 0.5f},
+                             {1.0f, 1.0f, 1.0f, 0.95f, 0.9f}},
+                            std::nullopt, name);
+  }
+  if (name == "mri") {
+    return TransferFunction({{0.0f, 0, 0, 0, 0},
+                             {0.12f, 0.30f, 0.20f, 0.20f, 0.0f},
+                             {0.35f, 0.80f, 0.60f, 0.50f, 0.06f},
+                             {0.70f, 0.95f, 0.90f, 0.80f, 0.25f},
+                             {1.0f, 1.0f, 1.0f, 1.0f, 0.5f}},
+                            std::nullopt, name);
+  }
+  if (name == "cool-warm") return TransferFunction(coolWarm(), std::nullopt, name);
+  std::string names;
+  for (const std::string& n : presetNames())
+    names += (names.empty() ? "" : ", ") + n;
+  throw Error(ErrorKind::Usage,
+              "transfer-function preset: expected one of " + names + ", found '" + name + "'");
+}
+
+}  // namespace volcast

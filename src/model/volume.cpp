@@ -1,0 +1,180 @@
+#include "volcast/volume.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "volcast/error.h"
+
+namespace volcast {
+
+std::size_t voxelSize(VoxelType t) noexcept {
+  switch (t) {
+    case VoxelType::U8:
+      return 1;
+    case VoxelType::U16:
+    case VoxelType::I16:
+      return 2;
+    case VoxelType::F32:
+      return 4;
+  }
+  return 1;
+}
+
+std::string_view toString(VoxelType t) noexcept {
+  switch (t) {
+    case VoxelType::U8:
+      return "u8";
+    case VoxelType::U16:
+      return "u16";
+    case VoxelType::I16:
+      return "i16";
+    case VoxelType::F32:
+      return "f32";
+  }
+  return "?";
+}
+
+std::optional<VoxelType> parseVoxelType(std::string_view s) noexcept {
+  if (s == "u8" || s == "uint8") return VoxelType::U8;
+  if (s == "u16" || s == "uint16") return VoxelType::U16;
+  if (s == "i16" || s == "int16") return VoxelType::I16;
+  if (s == "f32" || s == "float" || s == "float32") return VoxelType::F32;
+  return std::nullopt;
+}
+
+float sampleScale(VoxelType t) noexcept {
+  switch (t) {
+    case VoxelType::U8:
+      return 1.0f / 255.0f;
+    case VoxelType::U16:
+      return 1.0f / 65535.0f;
+    case VoxelType::I16:
+      return 1.0f / 32767.0f;
+    case VoxelType::F32:
+      return 1.0f;
+  }
+  return 1.0f;
+}
+
+uint64_t physicalMemoryBytes() noexcept {
+  const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || size <= 0) return uint64_t(1) << 34;
+  return uint64_t(pages) * uint64_t(size);
+}
+
+Volume Volume::allocate(Dims dims, VoxelType type, const std::string& what,
+                        std::optional<uint64_t> maxBytes) {
+  auto str = [](const Dims& d) {
+    return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
+  };
+  if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) {
+    throwBadInput(what, "dimensions", "three positive sizes", str(dims));
+  }
+  constexpr int64_t kMaxSide = int64_t(1) << 31;  // index arithmetic is 32-bit per axis
+  if (dims.x >= kMaxSide || dims.y >= kMaxSide || dims.z >= kMaxSide) {
+    throwBadInput(what, "dimensions", "each below 2^31", str(dims));
+  }
+  const uint64_t limit = maxBytes.value_or(physicalMemoryBytes());
+  const uint64_t vs = voxelSize(type);
+  // Overflow-safe product check before any allocation.
+  const long double bytes = (long double)dims.x * dims.y * dims.z * vs;
+  if (bytes > (long double)limit) {
+    throwBadInput(what, "dimensions", "at most " + std::to_string(limit) + " bytes of voxels",
+                  str(dims) + " x " + std::to_string(vs) + " bytes = " +
+                      std::to_string((unsigned long long)std::min<long double>(
+                          bytes, (long double)std::numeric_limits<uint64_t>::max())) +
+                      " bytes");
+  }
+  Volume v;
+  v.dims_ = dims;
+  v.type_ = type;
+  auto buffer = std::shared_ptr<std::byte[]>(new std::byte[uint64_t(bytes)]());
+  v.data_ = buffer.get();
+  v.owner_ = std::move(buffer);
+  v.source = what;
+  return v;
+}
+
+Volume Volume::wrap(Dims dims, VoxelType type, std::shared_ptr<void> owner, std::byte* data) {
+  Volume v;
+  v.dims_ = dims;
+  v.type_ = type;
+  v.owner_ = std::move(owner);
+  v.data_ = data;
+  return v;
+}
+
+namespace {
+template <class T, class F>
+void forEach(const Volume& v, F&& f) {
+  const T* p = v.as<T>();
+  const uint64_t n = v.voxelCount();
+  for (uint64_t i = 0; i < n; ++i)
+    f(p[i]);
+}
+
+template <class F>
+void dispatch(VoxelType t, F&& f) {
+  switch (t) {
+    case VoxelType::U8:
+      f(uint8_t{});
+      break;
+    case VoxelType::U16:
+      f(uint16_t{});
+      break;
+    case VoxelType::I16:
+      f(int16_t{});
+      break;
+    case VoxelType::F32:
+      f(float{});
+      break;
+  }
+}
+}  // namespace
+
+double Volume::valueAt(int64_t x, int64_t y, int64_t z) const noexcept {
+  const uint64_t i = uint64_t((z * dims_.y + y) * dims_.x + x);
+  double out = 0;
+  dispatch(type_, [&](auto tag) { out = double(as<decltype(tag)>()[i]); });
+  return out;
+}
+
+ValueRange Volume::valueRange() const {
+  if (range_) return *range_;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  dispatch(type_, [&](auto tag) {
+    using T = decltype(tag);
+    T mn = std::numeric_limits<T>::max(), mx = std::numeric_limits<T>::lowest();
+    forEach<T>(*this, [&](T x) {
+      if constexpr (std::is_floating_point_v<T>) {
+        if (!std::isfinite(x)) return;
+      }
+      mn = x < mn ? x : mn;
+      mx = x > mx ? x : mx;
+    });
+    if (mn <= mx) lo = double(mn), hi = double(mx);
+  });
+  if (!(lo <= hi)) lo = hi = 0;
+  range_ = ValueRange{lo, hi};
+  return *range_;
+}
+
+uint64_t Volume::replaceNonFinite() {
+  if (type_ != VoxelType::F32 || empty()) return 0;
+  const ValueRange r = valueRange();
+  float* p = mutableAs<float>();
+  uint64_t replaced = 0;
+  for (uint64_t i = 0, n = voxelCount(); i < n; ++i) {
+    if (!std::isfinite(p[i])) {
+      p[i] = float(r.min);
+      ++replaced;
+    }
+  }
+  range_ = r;
+  return replaced;
+}
+
+}  // namespace volcast

@@ -1,0 +1,29 @@
+// Volumes made in code: the demo phantom and the oracles tests and benchmarks share.
+#pragma once
+
+#include <cstdint>
+
+#include "volcast/volume.h"
+
+namespace volcast::testing {
+
+// 3D modified Shepp-Logan head phantom (Kak & Slaney ellipsoids), edges antialiased over about one
+// voxel; u8 values 0..255 (skull 255, brain ~51, ventricles 0, small features ~76).
+Volume sheppLogan(int n = 256, VoxelType type = VoxelType::U8);
+
+// Marschner-Lobb test signal over [-1,1]^3 (fM = 6, alpha = 0.25), values in [0,1] (f32) or 0..255.
+Volume marschnerLobb(int n = 64, VoxelType type = VoxelType::F32);
+
+// Every voxel = value.
+Volume constantBox(Dims dims, VoxelType type, double value);
+
+// value = c0 + cx*x + cy*y + cz*z at voxel (x,y,z) (index units), as f32.
+Volume linearField(Dims dims, float c0, float cx, float cy, float cz);
+
+// Mostly empty: count Gaussian blobs of random centre/size in a zero background (u8).
+Volume sparseBlobs(int n, int count, uint32_t seed);
+
+// Uniform random voxels in [lo, hi] of the given type.
+Volume randomVolume(Dims dims, VoxelType type, uint32_t seed, double lo = 0, double hi = 255);
+
+}  // namespace volcast::testing

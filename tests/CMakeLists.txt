@@ -1,0 +1,30 @@
+# All CPU tests in one GoogleTest binary; new test files are picked up without editing this file.
+file(GLOB VOLCAST_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp cli/*.cpp golden/*.cpp)
+add_executable(volcast_tests ${VOLCAST_TEST_SOURCES})
+target_link_libraries(volcast_tests PRIVATE volcast::volcast volcast_cpu volcast_accel volcast_testing
+                      GTest::gtest_main OpenMP::OpenMP_CXX volcast_warnings)
+target_include_directories(volcast_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(volcast_tests PRIVATE
+  VOLCAST_CLI_PATH="$<TARGET_FILE:volcast_cli>"
+  VOLCAST_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  VOLCAST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden/images"
+  VOLCAST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+add_dependencies(volcast_tests volcast_cli)
+gtest_discover_tests(volcast_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600)
+
+# GPU tests: ctest label "gpu"; each skips with a message when no device is present.
+if(VOLCAST_HAVE_CUDA)
+  file(GLOB VOLCAST_GPU_TEST_SOURCES CONFIGURE_DEPENDS gpu/*.cpp)
+  if(VOLCAST_GPU_TEST_SOURCES)
+    add_executable(volcast_gpu_tests ${VOLCAST_GPU_TEST_SOURCES})
+    target_link_libraries(volcast_gpu_tests PRIVATE volcast::volcast volcast_cpu volcast_accel
+                          volcast_cuda volcast_testing GTest::gtest_main volcast_warnings)
+    target_include_directories(volcast_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(volcast_gpu_tests PRIVATE
+      VOLCAST_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+      VOLCAST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+    gtest_discover_tests(volcast_gpu_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS gpu TIMEOUT 900)
+  endif()
+endif()
