@@ -106,6 +106,7 @@ int runRender(const RenderArgs& a) {
 
 }  // namespace
 
+namespace {
 void addRenderCommand(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG image");
@@ -145,5 +146,8 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
   cmd->add_flag("--stats", args->stats, "Print samples and stage times");
   cmd->callback([&action, args] { action = [args] { return runRender(*args); }; });
 }
+
+const CommandRegistration kRegisterRender(10, addRenderCommand);
+}  // namespace
 
 }  // namespace volcast::cli

@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   CLI::App app{"volcast: a streaming direct volume renderer (CPU and CUDA)", "volcast"};
   app.require_subcommand(1);
   volcast::cli::CommandAction action;
-  volcast::cli::addRenderCommand(app, action);
+  for (volcast::cli::AddCommand add : volcast::cli::registeredCommands())
+    add(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
