@@ -20,6 +20,12 @@ enable_testing()
 
 add_subdirectory(src)
 add_subdirectory(testing)
+# Optional parts that live outside src/ (each switches itself off when its libraries are missing).
+foreach(part web python)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
 add_subdirectory(apps/volcast)
 if(VOLCAST_BUILD_TESTS)
   add_subdirectory(tests)
