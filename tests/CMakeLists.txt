@@ -1,6 +1,14 @@
 # All CPU tests in one GoogleTest binary; new test files are picked up without editing this file.
 file(GLOB VOLCAST_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp cli/*.cpp golden/*.cpp)
+# The web viewer's tests (unit/web_*) build only with the viewer (web/ switches off without its
+# libraries).
+if(NOT TARGET volcast_web_core)
+  list(FILTER VOLCAST_TEST_SOURCES EXCLUDE REGEX "/unit/web_[^/]*$")
+endif()
 add_executable(volcast_tests ${VOLCAST_TEST_SOURCES})
+if(TARGET volcast_web_core)
+  target_link_libraries(volcast_tests PRIVATE volcast_web_core nlohmann_json::nlohmann_json)
+endif()
 target_link_libraries(volcast_tests PRIVATE volcast::volcast volcast_cpu volcast_accel volcast_testing
                       GTest::gtest_main OpenMP::OpenMP_CXX volcast_warnings)
 target_include_directories(volcast_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

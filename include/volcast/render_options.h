@@ -29,6 +29,10 @@ struct RenderOptions {
   int tileWidth = 32, tileHeight = 4;
   int threads = 0;       // CPU threads; 0 = all hardware threads
   int tableSize = 1024;  // entries in the baked TF table
+  // Axis-aligned clipping box in fractions of the sampled box per index axis (0 = the first
+  // voxel centre, 1 = the last); only samples inside it are taken.
+  std::array<float, 3> clipMin{0, 0, 0};
+  std::array<float, 3> clipMax{1, 1, 1};
 
   static constexpr int kMaxImageSide = 16384;
   // Throws Error(Usage) naming the field when a value is out of range.

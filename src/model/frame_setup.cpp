@@ -81,7 +81,10 @@ core::FrameParams makeFrameParams(const Volume& volume, const Camera& camera,
   m.headlight = o.lightDirection ? 0 : 1;
   if (o.lightDirection) m.lightDir = core::normalize(v3(*o.lightDirection));
   m.invSpacing = f.invSpacing;
-  m.box = {make3(0, 0, 0), make3(float(d.x - 1), float(d.y - 1), float(d.z - 1))};
+  // The clipping box narrows the sampled box, so both backends and every skipping mode honour it.
+  const Vec3 last = make3(float(d.x - 1), float(d.y - 1), float(d.z - 1));
+  m.box = {make3(o.clipMin[0] * last.x, o.clipMin[1] * last.y, o.clipMin[2] * last.z),
+           make3(o.clipMax[0] * last.x, o.clipMax[1] * last.y, o.clipMax[2] * last.z)};
 
   f.tiles.tileWidth = o.tileWidth;
   f.tiles.tileHeight = o.tileHeight;

@@ -32,6 +32,14 @@ void RenderOptions::validate() const {
   if (threads < 0 || threads > 1024) bad("threads", "0 (all) .. 1024", threads);
   if (tableSize < 2 || tableSize > 65536) bad("table size", "2..65536", tableSize);
   if (!(shininess >= 1.0f && shininess <= 1024.0f)) bad("shininess", "1..1024", shininess);
+  for (int i = 0; i < 3; ++i) {
+    const std::string axis = std::string("clip ") + "xyz"[i];
+    if (!(clipMin[i] >= 0.0f && clipMin[i] <= 1.0f)) bad(axis + " min", "in [0, 1]", clipMin[i]);
+    if (!(clipMax[i] >= 0.0f && clipMax[i] <= 1.0f)) bad(axis + " max", "in [0, 1]", clipMax[i]);
+    if (!(clipMin[i] < clipMax[i])) {
+      bad(axis + " max", "greater than the min " + std::to_string(clipMin[i]), clipMax[i]);
+    }
+  }
 }
 
 std::string_view toString(RenderMode m) noexcept {

@@ -1,0 +1,241 @@
+#include "server/render_service.h"
+
+#include <algorithm>
+
+#include "volcast/error.h"
+
+namespace volcast::web {
+
+struct RenderService::Client {
+  uint64_t id = 0;
+  ViewState state;
+  uint64_t version = 1, renderedVersion = 0;  // state changes vs. the last frame's
+  bool renderedFinal = false;                 // the last frame was full quality
+  bool inFlight = false;  // a frame was handed over and has not left the socket yet
+  bool closed = false;
+  Clock::time_point restAt{};  // before this the view counts as moving
+  uint64_t inputSeq = 0, frames = 0;
+  double cost = -1;  // ms per million (pixels / step), measured on this client's frames
+  Deliver deliver;
+  Report report;
+};
+
+struct RenderService::Job {
+  std::shared_ptr<Client> client;
+  ViewState state;
+  uint64_t version = 0, inputSeq = 0, frame = 0;
+  bool final = false;
+  int scale = 1;
+};
+
+namespace {
+double costUnits(int width, int height, float step) {
+  return double(width) * double(height) / double(step) / 1e6;
+}
+}  // namespace
+
+RenderService::RenderService(std::shared_ptr<const Volume> volume,
+                             std::unique_ptr<Renderer> renderer, RenderSettings settings)
+    : volume_(std::move(volume)),
+      renderer_(std::move(renderer)),
+      settings_(settings),
+      defaultTf_(TransferFunction::preset("grayscale")) {
+  if (!volume_ || volume_->empty()) throw Error(ErrorKind::Usage, "serve: no volume");
+  if (!renderer_) throw Error(ErrorKind::Usage, "serve: no renderer");
+  renderer_->setVolume(volume_);
+  backend_ = renderer_->backendName();
+  device_ = renderer_->deviceName();
+  thread_ = std::thread([this] { loop(); });
+}
+
+RenderService::~RenderService() {
+  stop();
+}
+
+void RenderService::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+uint64_t RenderService::addClient(ViewState initial, Deliver deliver, Report report) {
+  auto c = std::make_shared<Client>();
+  c->state = std::move(initial);
+  c->deliver = std::move(deliver);
+  c->report = std::move(report);
+  std::lock_guard lock(mutex_);
+  c->id = nextId_++;
+  c->restAt = Clock::now();
+  c->cost = globalCost_;
+  clients_[c->id] = c;
+  stats_.clients = clients_.size();
+  wake_.notify_all();
+  return c->id;
+}
+
+void RenderService::removeClient(uint64_t id) {
+  std::lock_guard lock(mutex_);
+  const auto it = clients_.find(id);
+  if (it == clients_.end()) return;
+  it->second->closed = true;  // a frame being rendered for it is dropped when done
+  clients_.erase(it);
+  stats_.clients = clients_.size();
+}
+
+void RenderService::removeAllClients() {
+  std::lock_guard lock(mutex_);
+  for (auto& [id, c] : clients_)
+    c->closed = true;
+  clients_.clear();
+  stats_.clients = 0;
+}
+
+void RenderService::update(uint64_t id, const ClientMessage& m) {
+  std::lock_guard lock(mutex_);
+  const auto it = clients_.find(id);
+  if (it == clients_.end()) return;
+  Client& c = *it->second;
+  applyUpdate(c.state, m.update);  // throws, changing nothing, on a refused result
+  ++c.version;
+  c.inputSeq = std::max(c.inputSeq, m.seq);
+  const auto now = Clock::now();
+  c.restAt =
+      m.interactive ? now + std::chrono::microseconds(int64_t(settings_.refineDelayMs * 1e3)) : now;
+  wake_.notify_all();
+}
+
+void RenderService::frameSent(uint64_t id) {
+  std::lock_guard lock(mutex_);
+  const auto it = clients_.find(id);
+  if (it == clients_.end()) return;
+  it->second->inFlight = false;
+  wake_.notify_all();
+}
+
+RenderServiceStats RenderService::stats() const {
+  std::lock_guard lock(mutex_);
+  return stats_;
+}
+
+bool RenderService::pick(Clock::time_point now, Job& job, Clock::time_point& wake) {
+  wake = Clock::time_point::max();
+  if (clients_.empty()) return false;
+  // Round robin: start after the client served last.
+  auto it = clients_.upper_bound(lastServed_);
+  for (size_t n = 0; n < clients_.size(); ++n, ++it) {
+    if (it == clients_.end()) it = clients_.begin();
+    Client& c = *it->second;
+    if (c.inFlight) continue;
+    const bool changed = c.version != c.renderedVersion;
+    const bool moving = now < c.restAt;
+    if (!changed && c.renderedFinal) continue;
+    if (!changed && moving) {
+      wake = std::min(wake, c.restAt);
+      continue;
+    }
+    job.client = it->second;
+    job.state = c.state;
+    job.version = c.version;
+    job.inputSeq = c.inputSeq;
+    job.frame = ++c.frames;
+    const double cost = c.cost >= 0 ? c.cost : globalCost_;
+    const float coarseStep = std::min(c.state.step * settings_.coarseStepFactor, 8.0f);
+    const double fullMs = cost * costUnits(c.state.width, c.state.height, c.state.step);
+    // A change while moving, or one whose full frame would be slow, gets a coarse frame first.
+    job.final = !changed || (!moving && cost >= 0 && fullMs <= settings_.interactiveTargetMs);
+    job.scale = 1;
+    if (!job.final) {
+      if (cost < 0) {
+        job.scale = 2;
+      } else {
+        while (job.scale < settings_.maxCoarseScale &&
+               cost * costUnits(c.state.width / job.scale, c.state.height / job.scale, coarseStep) >
+                   settings_.interactiveTargetMs) {
+          ++job.scale;
+        }
+      }
+    }
+    lastServed_ = c.id;
+    return true;
+  }
+  return false;
+}
+
+void RenderService::produce(Job& job) {
+  Client& c = *job.client;
+  const float stepFactor = job.final ? 1.0f : settings_.coarseStepFactor;
+  try {
+    const Camera camera = makeCamera(*volume_, job.state);
+    RenderOptions o = makeOptions(*volume_, job.state, job.scale, stepFactor);
+    o.threads = settings_.threads;
+    const TransferFunction& tf = job.state.tf ? *job.state.tf : defaultTf_;
+    const auto t0 = Clock::now();
+    const Image image = renderer_->render(camera, tf, o, nullptr);
+    const auto t1 = Clock::now();
+    const Rgb8 rgb = toSrgb8(image);
+    const std::vector<unsigned char> bytes =
+        job.final ? encodePng(rgb, settings_.pngLevel) : jpeg_.encode(rgb, settings_.jpegQuality);
+    const auto t2 = Clock::now();
+    using Ms = std::chrono::duration<double, std::milli>;
+    FrameInfo info;
+    info.frame = job.frame;
+    info.inputSeq = job.inputSeq;
+    info.format = job.final ? "png" : "jpeg";
+    info.width = o.width;
+    info.height = o.height;
+    info.final = job.final;
+    info.scale = job.scale;
+    info.step = o.stepVoxels;
+    info.renderMs = Ms(t1 - t0).count();
+    info.encodeMs = Ms(t2 - t1).count();
+    auto message = std::make_shared<const std::string>(packFrame(info, bytes));
+    bool deliver = false;
+    {
+      std::lock_guard lock(mutex_);
+      const double measured = info.renderMs / costUnits(o.width, o.height, o.stepVoxels);
+      c.cost = c.cost < 0 ? measured : 0.7 * c.cost + 0.3 * measured;
+      globalCost_ = c.cost;
+      c.renderedVersion = job.version;
+      c.renderedFinal = job.final;
+      (job.final ? stats_.finalFrames : stats_.coarseFrames) += 1;
+      deliver = !c.closed;
+      c.inFlight = deliver;
+    }
+    if (deliver) c.deliver(std::move(message));
+  } catch (const std::exception& e) {
+    bool report = false;
+    {
+      std::lock_guard lock(mutex_);
+      c.renderedVersion = job.version;
+      c.renderedFinal = true;  // no retry until the state changes again
+      ++stats_.renderErrors;
+      report = !c.closed;
+    }
+    if (report) c.report(errorJson(std::string("render: ") + e.what(), job.inputSeq));
+  }
+}
+
+void RenderService::loop() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    Job job;
+    Clock::time_point wake;
+    if (!pick(Clock::now(), job, wake)) {
+      if (wake == Clock::time_point::max()) {
+        wake_.wait(lock);
+      } else {
+        wake_.wait_until(lock, wake);
+      }
+      continue;
+    }
+    lock.unlock();
+    produce(job);
+    job.client.reset();
+    lock.lock();
+  }
+}
+
+}  // namespace volcast::web
