@@ -7,7 +7,8 @@ if(NOT TARGET volcast_web_core)
 endif()
 add_executable(volcast_tests ${VOLCAST_TEST_SOURCES})
 if(TARGET volcast_web_core)
-  target_link_libraries(volcast_tests PRIVATE volcast_web_core nlohmann_json::nlohmann_json)
+  target_link_libraries(volcast_tests PRIVATE volcast_web_core volcast_turbojpeg
+                        nlohmann_json::nlohmann_json)
 endif()
 target_link_libraries(volcast_tests PRIVATE volcast::volcast volcast_cpu volcast_accel volcast_testing
                       GTest::gtest_main OpenMP::OpenMP_CXX volcast_warnings)

@@ -192,7 +192,6 @@ void RenderService::produce(Job& job) {
     info.renderMs = Ms(t1 - t0).count();
     info.encodeMs = Ms(t2 - t1).count();
     auto message = std::make_shared<const std::string>(packFrame(info, bytes));
-    bool deliver = false;
     {
       std::lock_guard lock(mutex_);
       const double measured = info.renderMs / costUnits(o.width, o.height, o.stepVoxels);
@@ -201,20 +200,18 @@ void RenderService::produce(Job& job) {
       c.renderedVersion = job.version;
       c.renderedFinal = job.final;
       (job.final ? stats_.finalFrames : stats_.coarseFrames) += 1;
-      deliver = !c.closed;
-      c.inFlight = deliver;
+      // Under the lock, so nothing reaches a client after removeClient() returns.
+      if (!c.closed) {
+        c.inFlight = true;
+        c.deliver(std::move(message));
+      }
     }
-    if (deliver) c.deliver(std::move(message));
   } catch (const std::exception& e) {
-    bool report = false;
-    {
-      std::lock_guard lock(mutex_);
-      c.renderedVersion = job.version;
-      c.renderedFinal = true;  // no retry until the state changes again
-      ++stats_.renderErrors;
-      report = !c.closed;
-    }
-    if (report) c.report(errorJson(std::string("render: ") + e.what(), job.inputSeq));
+    std::lock_guard lock(mutex_);
+    c.renderedVersion = job.version;
+    c.renderedFinal = true;  // no retry until the state changes again
+    ++stats_.renderErrors;
+    if (!c.closed) c.report(errorJson(std::string("render: ") + e.what(), job.inputSeq));
   }
 }
 

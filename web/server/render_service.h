@@ -43,9 +43,11 @@ struct RenderServiceStats {
 class RenderService {
  public:
   using Clock = std::chrono::steady_clock;
-  // Called on the render thread with a finished binary frame message; must not block.
+  // Called on the render thread, with the service's lock held, with a finished binary frame
+  // message: it must only hand the frame over (post it), never block or call the service.
+  // Nothing is delivered to a client after removeClient() has returned.
   using Deliver = std::function<void(std::shared_ptr<const std::string> frame)>;
-  // Called on the render thread with an error message (JSON text) for the client.
+  // The same for an error message (JSON text) for the client.
   using Report = std::function<void(std::string errorMessage)>;
 
   RenderService(std::shared_ptr<const Volume> volume, std::unique_ptr<Renderer> renderer,
