@@ -29,6 +29,11 @@ struct RenderService::Job {
 };
 
 namespace {
+bool changesSomething(const StateUpdate& u) {
+  return u.azimuth || u.elevation || u.distance || u.pan || u.projection || u.fov || u.size ||
+         u.mode || u.step || u.iso || u.shading || u.clipMin || u.clipMax || u.tf;
+}
+
 double costUnits(int width, int height, float step) {
   return double(width) * double(height) / double(step) / 1e6;
 }
@@ -99,7 +104,8 @@ void RenderService::update(uint64_t id, const ClientMessage& m) {
   if (it == clients_.end()) return;
   Client& c = *it->second;
   applyUpdate(c.state, m.update);  // throws, changing nothing, on a refused result
-  ++c.version;
+  // A message without changes (the end of a gesture) only asks for the resting frame sooner.
+  if (changesSomething(m.update)) ++c.version;
   c.inputSeq = std::max(c.inputSeq, m.seq);
   const auto now = Clock::now();
   c.restAt =

@@ -1,7 +1,5 @@
 // Debian's chromium, headless, driven by playwright-core (no browser download).
-import { existsSync, mkdtempSync, rmSync } from 'node:fs';
-import os from 'node:os';
-import path from 'node:path';
+import { existsSync } from 'node:fs';
 import { chromium } from 'playwright-core';
 
 export function chromiumPath() {
@@ -10,26 +8,28 @@ export function chromiumPath() {
   return p;
 }
 
+// One browser; each newPage() is a separate context (its own window, never a background tab),
+// like separate people each with their own viewer.
 export async function launchBrowser() {
-  const userDataDir = mkdtempSync(path.join(os.tmpdir(), 'volcast-e2e-chromium-'));
-  const context = await chromium.launchPersistentContext(userDataDir, {
+  const browser = await chromium.launch({
     executablePath: chromiumPath(),
     headless: true,
-    viewport: { width: 900, height: 600 },
     args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
            '--disable-background-networking', '--disable-component-update', '--disable-sync',
            '--disable-dev-shm-usage'],
   });
   return {
-    context,
-    async newPage() { return context.newPage(); },
-    async close() {
-      await context.close();
-      rmSync(userDataDir, { recursive: true, force: true });
+    browser,
+    async newPage(options = {}) {
+      const context = await browser.newContext({ viewport: { width: 900, height: 600 },
+                                                 acceptDownloads: true, ...options });
+      const page = await context.newPage();
+      page.on('close', () => context.close().catch(() => {}));
+      return page;
     },
+    async close() { await browser.close(); },
   };
 }
-
 // Waits until the page has drawn at least `count` frames (optionally a final one).
 export async function waitForFrames(page, { count = 1, final = false, after = 0, timeout = 20000 } = {}) {
   await page.waitForFunction(

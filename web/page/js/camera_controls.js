@@ -38,7 +38,7 @@ export class CameraControls {
   }
 
   down(e) {
-    this.element.setPointerCapture(e.pointerId);
+    capture(this.element, e.pointerId);
     this.pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
     this.element.classList.add('dragging');
     if (this.pointers.size === 2) {
@@ -105,5 +105,15 @@ export class CameraControls {
   pinchGeometry() {
     const [a, b] = [...this.pointers.values()];
     return { x: (a.x + b.x) / 2, y: (a.y + b.y) / 2, span: Math.hypot(a.x - b.x, a.y - b.y) };
+  }
+}
+
+// Keeps a drag going outside the element; a pointer the browser does not know (synthetic
+// events) just goes uncaptured.
+function capture(element, pointerId) {
+  try {
+    element.setPointerCapture(pointerId);
+  } catch {
+    // not an active pointer
   }
 }

@@ -1,8 +1,9 @@
-// The WebSocket to `volcast serve`: merges updates into at most one message per animation frame
-// (the server keeps only the newest state anyway), numbers them, and unpacks binary frames
+// The WebSocket to `volcast serve`: merges updates into few messages (the server keeps only the
+// newest state anyway), numbers them, and unpacks binary frames
 // (4-byte little-endian header length, JSON header, JPEG/PNG bytes).
 
 const SECTIONS = ['camera', 'render', 'clip'];
+const MIN_GAP_MS = 8;  // at most ~120 messages/s, within the server's rate limit
 
 export class Connection {
   constructor(url, { onHello, onFrame, onError, onStatus }) {
@@ -16,6 +17,7 @@ export class Connection {
     this.retryMs = 500;
     this.socket = null;
     this.flushScheduled = false;
+    this.lastSent = -Infinity;
     this.connect();
   }
 
@@ -56,9 +58,14 @@ export class Connection {
     if (n > data.byteLength - 4) return;
     const header = JSON.parse(new TextDecoder().decode(new Uint8Array(data, 4, n)));
     const bytes = new Uint8Array(data, 4 + n);
-    const inputTime = this.inputTimes.get(header.inputSeq);
-    // Inputs up to this one are shown now; forget them.
-    for (const seq of this.inputTimes.keys()) if (seq <= header.inputSeq) this.inputTimes.delete(seq);
+    // Latency is timed to the first frame that shows an input and to its full-quality frame.
+    let inputTime;
+    const entry = this.inputTimes.get(header.inputSeq);
+    if (entry && (!entry.shown || header.final)) inputTime = entry.time;
+    if (entry) entry.shown = true;
+    for (const seq of this.inputTimes.keys()) {
+      if (seq < header.inputSeq || (seq === header.inputSeq && header.final)) this.inputTimes.delete(seq);
+    }
     this.handlers.onFrame?.(header, bytes, inputTime);
   }
 
@@ -74,10 +81,12 @@ export class Connection {
       else this.pending[key] = value;
     }
     this.pendingInteractive = interactive;
-    if (!this.flushScheduled) {
-      this.flushScheduled = true;
-      requestAnimationFrame(() => this.flush());
-    }
+    if (this.flushScheduled) return;
+    this.flushScheduled = true;
+    // Updates from one event are merged (microtask); messages are at least MIN_GAP_MS apart.
+    const wait = this.lastSent + MIN_GAP_MS - performance.now();
+    if (wait > 0) setTimeout(() => this.flush(), wait);
+    else queueMicrotask(() => this.flush());
   }
 
   flush() {
@@ -85,9 +94,10 @@ export class Connection {
     if (!this.pending || !this.socket || this.socket.readyState !== WebSocket.OPEN) return;
     const message = { type: 'update', seq: ++this.seq, interactive: this.pendingInteractive,
                       ...this.pending };
-    this.inputTimes.set(this.seq, this.pendingSince);
+    this.inputTimes.set(this.seq, { time: this.pendingSince, shown: false });
     if (this.inputTimes.size > 256) this.inputTimes.delete(this.inputTimes.keys().next().value);
     this.pending = null;
+    this.lastSent = performance.now();
     this.socket.send(JSON.stringify(message));
   }
 

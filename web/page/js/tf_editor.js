@@ -129,7 +129,7 @@ export class TfEditor {
 
   down(e) {
     if (e.button !== 0) return;
-    this.canvas.setPointerCapture(e.pointerId);
+    capture(this.canvas, e.pointerId);
     const { px, py, x, a } = this.fromEvent(e);
     let i = this.hit(px, py);
     if (i < 0) {
@@ -263,3 +263,13 @@ export class TfEditor {
 }
 
 function clamp(v, lo, hi) { return Math.min(hi, Math.max(lo, v)); }
+
+// Keeps a drag going outside the element; a pointer the browser does not know (synthetic
+// events) just goes uncaptured.
+function capture(element, pointerId) {
+  try {
+    element.setPointerCapture(pointerId);
+  } catch {
+    // not an active pointer
+  }
+}
