@@ -194,6 +194,28 @@ TEST(WebRenderService, CoarseWhileMovingThenOneLosslessFrameAtRest) {
   ack.join();
 }
 
+TEST(WebRenderService, EveryMessageIsAnsweredAndAnEmptyOneAtRestGetsTheFinalFrameAtOnce) {
+  RenderSettings settings;
+  settings.interactiveTargetMs = 0.001;  // any change would get a coarse frame first
+  RenderService service(phantom(), Renderer::create(Backend::Cpu), settings);
+  Sink sink;
+  const uint64_t id = service.addClient(smallView(0), sink.deliver(), sink.report());
+  auto isFinal = [](const Received& r) { return r.header["final"].get<bool>(); };
+  while (!sink.waitFor(isFinal, 20ms)) {
+    ASSERT_TRUE(sink.waitFor([](const Received&) { return true; }));
+    service.frameSent(id);
+  }
+  service.frameSent(id);
+  const size_t before = sink.count();
+  ClientMessage nothing;  // the end of a gesture: no fields, not interactive
+  nothing.seq = 5;
+  service.update(id, nothing);
+  const auto f = sink.waitFor([](const Received& r) { return r.header["inputSeq"] == 5; });
+  ASSERT_TRUE(f) << "a message that changed nothing was never answered";
+  EXPECT_TRUE(f->header["final"].get<bool>());
+  EXPECT_EQ(sink.count(), before + 1) << "a coarse frame came first";
+}
+
 TEST(WebRenderService, NothingReachesARemovedClientAndRefusedUpdatesThrow) {
   RenderService service(phantom(), Renderer::create(Backend::Cpu), {});
   for (int i = 0; i < 20; ++i) {

@@ -2,7 +2,6 @@
 // it serves only its page, refuses foreign hosts and origins, bad and oversized messages,
 // floods and one client too many, and goes on serving others after each.
 #include <gtest/gtest.h>
-#include <sys/time.h>
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -55,17 +54,29 @@ class RunningServer {
   std::thread thread_;
 };
 
-// Blocking reads give up after a few seconds instead of hanging the suite.
-void limitBlocking(tcp::socket& s) {
-  timeval tv{5, 0};
-  setsockopt(s.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+// Runs one asynchronous operation on ioc and gives up (throws) after a few seconds, so a server
+// that never answers fails the test instead of hanging it.
+template <class Start>
+void await(net::io_context& ioc, tcp::socket& socket, beast::error_code& ec, Start start) {
+  bool done = false;
+  ioc.restart();
+  start([&](beast::error_code e, auto&&...) {
+    ec = e;
+    done = true;
+  });
+  ioc.run_for(std::chrono::seconds(10));
+  if (!done) {
+    beast::error_code ignored;
+    socket.cancel(ignored);
+    ioc.restart();
+    ioc.run();
+    throw std::runtime_error("timed out waiting for the server");
+  }
 }
 
-tcp::socket connectTo(uint16_t port) {
-  static net::io_context ioc;
+tcp::socket connectTo(net::io_context& ioc, uint16_t port) {
   tcp::socket s(ioc);
   s.connect({net::ip::make_address("127.0.0.1"), port});
-  limitBlocking(s);
   return s;
 }
 
@@ -76,7 +87,8 @@ struct HttpReply {
 
 HttpReply request(uint16_t port, http::verb method, const std::string& target,
                   const std::string& host) {
-  tcp::socket s = connectTo(port);
+  net::io_context ioc;
+  tcp::socket s = connectTo(ioc, port);
   http::request<http::empty_body> req{method, target, 11};
   req.set(http::field::host, host);
   req.keep_alive(false);
@@ -84,18 +96,28 @@ HttpReply request(uint16_t port, http::verb method, const std::string& target,
   beast::flat_buffer b;
   http::response_parser<http::string_body> parser;
   parser.skip(method == http::verb::head);  // a HEAD answer has a length but no body
-  http::read(s, b, parser);
+  beast::error_code ec;
+  await(ioc, s, ec, [&](auto handler) { http::async_read(s, b, parser, std::move(handler)); });
+  if (ec) throw beast::system_error(ec);
   const auto& res = parser.get();
   return {int(res.result_int()), res.body(), std::string(res[http::field::content_type])};
 }
 
 // Raw bytes in, the first line of the answer out (for requests no client library would send).
 std::string rawRequest(uint16_t port, const std::string& bytes) {
-  tcp::socket s = connectTo(port);
-  net::write(s, net::buffer(bytes));
-  std::string out(512, '\0');
+  net::io_context ioc;
+  tcp::socket s = connectTo(ioc, port);
   beast::error_code ec;
-  const size_t n = s.read_some(net::buffer(out), ec);
+  net::write(s, net::buffer(bytes), ec);  // the server may answer and close before the end
+  std::string out(512, '\0');
+  size_t n = 0;
+  await(ioc, s, ec, [&](auto handler) {
+    s.async_read_some(net::buffer(out),
+                      [&n, handler = std::move(handler)](beast::error_code e, size_t got) mutable {
+                        n = got;
+                        handler(e);
+                      });
+  });
   out.resize(n);
   return out.substr(0, out.find("\r\n"));
 }
@@ -103,13 +125,16 @@ std::string rawRequest(uint16_t port, const std::string& bytes) {
 class WsClient {
  public:
   explicit WsClient(const RunningServer& server, const std::string& origin = "")
-      : ws_(connectTo(server.port())) {
+      : ws_(connectTo(ioc_, server.port())) {
     if (!origin.empty()) {
       ws_.set_option(websocket::stream_base::decorator(
           [origin](websocket::request_type& r) { r.set(http::field::origin, origin); }));
     }
     ws_.read_message_max(64 << 20);
-    ws_.handshake(server.host(), "/ws");
+    beast::error_code ec;
+    await(ioc_, ws_.next_layer(), ec,
+          [&](auto handler) { ws_.async_handshake(server.host(), "/ws", std::move(handler)); });
+    if (ec) throw beast::system_error(ec);
   }
   void sendText(const std::string& s) {
     ws_.text(true);
@@ -119,10 +144,16 @@ class WsClient {
     ws_.binary(true);
     ws_.write(net::buffer(s));
   }
+  // One message into b; the error (closed, ...) when there is none.
+  beast::error_code read(beast::flat_buffer& b) {
+    beast::error_code ec;
+    await(ioc_, ws_.next_layer(), ec, [&](auto handler) { ws_.async_read(b, std::move(handler)); });
+    return ec;
+  }
   // The next message: {true, text} or {false, frame header JSON}.
   std::pair<bool, std::string> next() {
     beast::flat_buffer b;
-    ws_.read(b);
+    if (const auto ec = read(b)) throw beast::system_error(ec);
     const std::string m = beast::buffers_to_string(b.data());
     if (ws_.got_text()) return {true, m};
     return {false, unpackFrame(m).header};
@@ -142,6 +173,7 @@ class WsClient {
   websocket::stream<tcp::socket>& ws() { return ws_; }
 
  private:
+  net::io_context ioc_;
   websocket::stream<tcp::socket> ws_;
 };
 
@@ -231,7 +263,7 @@ TEST(WebServer, OversizedMessageClosesOnlyThatClient) {
   beast::error_code ec;
   for (int i = 0; i < 100 && !ec; ++i) {
     beast::flat_buffer b;
-    big.ws().read(b, ec);
+    ec = big.read(b);
   }
   EXPECT_EQ(ec, websocket::error::closed);
   EXPECT_EQ(big.ws().reason().code, websocket::close_code::too_big);
@@ -242,7 +274,7 @@ TEST(WebServer, OversizedMessageClosesOnlyThatClient) {
   ec = {};
   for (int i = 0; i < 100 && !ec; ++i) {
     beast::flat_buffer b;
-    garbled.ws().read(b, ec);
+    ec = garbled.read(b);
   }
   EXPECT_EQ(garbled.ws().reason().code, websocket::close_code::bad_payload);
   other.sendText(R"({"type":"update","seq":3})");
@@ -258,14 +290,15 @@ TEST(WebServer, FloodIsRateLimitedThenClosed) {
   RunningServer server(limits);
   WsClient c(server);
   EXPECT_EQ(c.nextText()["type"], "hello");
-  // 10 x burst refused in a row closes the session; the first refusal brings a note.
+  // Over twice the burst refused within a second closes the session; the first refusal
+  // brings a note.
   for (int i = 0; i < 200; ++i)
     c.sendText(R"({"type":"update"})");
   bool noted = false;
   beast::error_code ec;
   while (!ec) {
     beast::flat_buffer b;
-    c.ws().read(b, ec);
+    ec = c.read(b);
     if (!ec && c.ws().got_text()) {
       noted = noted || beast::buffers_to_string(b.data()).find("rate limit") != std::string::npos;
     }
@@ -283,9 +316,13 @@ TEST(WebServer, RefusesForeignOriginsOtherPathsAndOneClientTooMany) {
   RunningServer server(limits);
   EXPECT_THROW(WsClient(server, "http://evil.example"), beast::system_error);
   {
-    tcp::socket s = connectTo(server.port());
-    websocket::stream<tcp::socket> ws(std::move(s));
-    EXPECT_THROW(ws.handshake(server.host(), "/elsewhere"), beast::system_error);
+    net::io_context ioc;
+    websocket::stream<tcp::socket> ws(connectTo(ioc, server.port()));
+    beast::error_code ec;
+    await(ioc, ws.next_layer(), ec, [&](auto handler) {
+      ws.async_handshake(server.host(), "/elsewhere", std::move(handler));
+    });
+    EXPECT_EQ(ec, websocket::error::upgrade_declined);
   }
   {
     WsClient one(server), two(server);

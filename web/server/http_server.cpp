@@ -180,10 +180,14 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
     buffer_.consume(buffer_.size());
     if (closing_) return;
     if (!limiter_.admit()) {
-      // Over the rate: the message is ignored; a note at most once a second; a client that
-      // keeps flooding is closed.
+      // Over the rate: the message is ignored, with a note at most once a second; a client
+      // refused more than twice the burst within a second is flooding and is closed.
       const auto now = RateLimiter::Clock::now();
-      if (++refusedInARow_ > 10 * ctx_->options.limits.burstMessages) {
+      if (now - refusedSince_ > std::chrono::seconds(1)) {
+        refusedSince_ = now;
+        refusedInWindow_ = 0;
+      }
+      if (++refusedInWindow_ > 2 * ctx_->options.limits.burstMessages) {
         return closeWith(websocket::close_code::policy_error, "message rate limit");
       }
       if (now - lastRateNote_ > std::chrono::seconds(1)) {
@@ -194,7 +198,6 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
       }
       return doRead();
     }
-    refusedInARow_ = 0;
     if (!ws_.got_text()) {
       sendText(errorJson("message: expected JSON text, found a binary message"));
       return doRead();
@@ -266,8 +269,8 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
   std::deque<Outgoing> queue_;
   bool writing_ = false, closing_ = false;
   int queuedText_ = 0;
-  double refusedInARow_ = 0;
-  RateLimiter::Clock::time_point lastRateNote_{};
+  double refusedInWindow_ = 0;  // refusals since refusedSince_ (a window of one second)
+  RateLimiter::Clock::time_point refusedSince_{}, lastRateNote_{};
   std::optional<websocket::close_reason> pendingClose_;
 };
 

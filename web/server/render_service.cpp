@@ -13,6 +13,7 @@ struct RenderService::Client {
   bool renderedFinal = false;                 // the last frame was full quality
   bool inFlight = false;  // a frame was handed over and has not left the socket yet
   bool closed = false;
+  bool finalNext = false;      // the next frame is a full-quality one, no coarse one first
   Clock::time_point restAt{};  // before this the view counts as moving
   uint64_t inputSeq = 0, frames = 0;
   double cost = -1;  // ms per million (pixels / step), measured on this client's frames
@@ -104,8 +105,10 @@ void RenderService::update(uint64_t id, const ClientMessage& m) {
   if (it == clients_.end()) return;
   Client& c = *it->second;
   applyUpdate(c.state, m.update);  // throws, changing nothing, on a refused result
-  // A message without changes (the end of a gesture) only asks for the resting frame sooner.
-  if (changesSomething(m.update)) ++c.version;
+  // Every message is answered by a frame that shows it. One without changes and not
+  // interactive (the end of a gesture) asks for the full-quality frame straight away.
+  ++c.version;
+  c.finalNext = !m.interactive && !changesSomething(m.update);
   c.inputSeq = std::max(c.inputSeq, m.seq);
   const auto now = Clock::now();
   c.restAt =
@@ -151,7 +154,10 @@ bool RenderService::pick(Clock::time_point now, Job& job, Clock::time_point& wak
     const float coarseStep = std::min(c.state.step * settings_.coarseStepFactor, 8.0f);
     const double fullMs = cost * costUnits(c.state.width, c.state.height, c.state.step);
     // A change while moving, or one whose full frame would be slow, gets a coarse frame first.
-    job.final = !changed || (!moving && cost >= 0 && fullMs <= settings_.interactiveTargetMs);
+    job.final =
+        !changed ||
+        (!moving && (c.finalNext || (cost >= 0 && fullMs <= settings_.interactiveTargetMs)));
+    c.finalNext = false;
     job.scale = 1;
     if (!job.final) {
       if (cost < 0) {
