@@ -18,9 +18,9 @@ export function volcastBinary(name = 'volcast') {
   return found;
 }
 
-export async function startServer(args = [], { timeoutMs = 20000 } = {}) {
+export async function startServer(args = [], { timeoutMs = 20000, backend = 'cpu' } = {}) {
   const bin = volcastBinary();
-  const child = spawn(bin, ['serve', '--port', '0', '--backend', 'cpu', ...args],
+  const child = spawn(bin, ['serve', '--port', '0', '--backend', backend, ...args],
                       { stdio: ['ignore', 'pipe', 'pipe'] });
   let stdout = '', stderr = '';
   child.stdout.on('data', (d) => { stdout += d; });
