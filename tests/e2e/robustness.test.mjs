@@ -132,6 +132,20 @@ describe('hostile input', () => {
     assert.equal(statusOf(reply), '403');
   });
 
+  test('viewers that close mid-frame and mid-drag harm nothing', async () => {
+    for (let i = 0; i < 6; ++i) {
+      const page = await browser.newPage();
+      await page.goto(`${server.url}?size=512x512`);
+      await page.waitForFunction(() => window.volcastViewer?.hello);
+      const box = await page.locator('#view').boundingBox();
+      await page.mouse.move(box.x + 100, box.y + 100);
+      await page.mouse.down();
+      for (let k = 0; k < 4; ++k) await page.mouse.move(box.x + 100 + 30 * k, box.y + 100);
+      await page.close();  // no mouse up, frames in flight
+    }
+    await viewerStillWorks(210);
+  });
+
   test('raw HTTP junk is refused and only the page is served', async () => {
     const host = `Host: ${server.host}:${server.port}\r\n`;
     const cases = [

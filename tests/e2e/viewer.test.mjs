@@ -4,12 +4,12 @@
 // CLI's format, and two browsers keep their own cameras.
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { canvasPixels, canvasStats, launchBrowser, meanAbsDiff, waitForFrames } from './lib/browser.mjs';
-import { startServer, volcastBinary } from './lib/server.mjs';
+import { repoRoot, startServer, volcastBinary } from './lib/server.mjs';
 
 const SIZE = '160x160';
 let server, browser;
@@ -250,4 +250,22 @@ describe('volcast serve in Chromium', () => {
     await a.close();
     await b.close();
   });
+});
+
+// A real dataset from ../shared/data, where the checkout has it.
+const nucleon = path.join(repoRoot, '../shared/data/kan_inr/nucleon_41x41x41_uint8.raw');
+test('a real volume from ../shared/data loads and renders', { skip: !existsSync(nucleon) && '../shared/data is absent' }, async () => {
+  const real = await startServer([nucleon, '--dims', '41,41,41', '--type', 'u8', '--quiet']);
+  const b = await launchBrowser();
+  try {
+    const page = await b.newPage();
+    await page.goto(`${real.url}?size=128x128`);
+    await waitForFrames(page, { final: true });
+    assert.match(await page.textContent('#volume-info'), /nucleon_41x41x41_uint8\.raw · 41×41×41 u8/);
+    const s = await canvasStats(page);
+    assert.ok(s.litFraction > 0.02 && s.litFraction < 0.98, `lit ${s.litFraction}`);
+  } finally {
+    await b.close();
+    await real.stop();
+  }
 });
