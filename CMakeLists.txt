@@ -34,4 +34,4 @@ if(VOLCAST_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-message(STATUS "volcast: CUDA backend ${VOLCAST_HAVE_CUDA}")
+message(STATUS "volcast: CUDA toolchain ${VOLCAST_HAVE_CUDA}, CUDA backend ${VOLCAST_WITH_CUDA}")

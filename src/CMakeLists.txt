@@ -28,22 +28,35 @@ file(GLOB VOLCAST_CPU_SOURCES CONFIGURE_DEPENDS cpu/*.cpp)
 add_library(volcast_cpu STATIC ${VOLCAST_CPU_SOURCES})
 target_link_libraries(volcast_cpu PUBLIC volcast_model volcast_core PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
 
-# cuda: the only folder that includes CUDA headers.
+# cuda: the only folder that includes CUDA headers. Built when nvcc was found (VOLCAST_HAVE_CUDA)
+# and the folder has sources; until then a CUDA machine still builds the CPU product.
+set(VOLCAST_WITH_CUDA OFF)
 if(VOLCAST_HAVE_CUDA)
   file(GLOB VOLCAST_CUDA_SOURCES CONFIGURE_DEPENDS cuda/*.cu cuda/*.cpp)
-  add_library(volcast_cuda STATIC ${VOLCAST_CUDA_SOURCES})
-  target_link_libraries(volcast_cuda PUBLIC volcast_core CUDA::cudart PRIVATE volcast_warnings)
-  set_target_properties(volcast_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF
-                                                POSITION_INDEPENDENT_CODE ON)
-  target_compile_options(volcast_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+  if(VOLCAST_CUDA_SOURCES)
+    set(VOLCAST_WITH_CUDA ON)
+    add_library(volcast_cuda STATIC ${VOLCAST_CUDA_SOURCES})
+    target_link_libraries(volcast_cuda PUBLIC volcast_core CUDA::cudart PRIVATE volcast_warnings)
+    set_target_properties(volcast_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF
+                                                  POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(volcast_cuda PRIVATE
+                           $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+  else()
+    message(STATUS "volcast: nvcc found but src/cuda has no sources yet; CUDA backend not built")
+  endif()
 endif()
+set(VOLCAST_WITH_CUDA ${VOLCAST_WITH_CUDA} PARENT_SCOPE)
 
-# api: Renderer::create(Backend); the edge where backends meet the public types.
+# api: Renderer::create(Backend); the edge where backends meet the public types. Its cuda_*.cpp
+# files (the CUDA Renderer) are compiled only with the CUDA backend.
 file(GLOB VOLCAST_API_SOURCES CONFIGURE_DEPENDS api/*.cpp)
+if(NOT VOLCAST_WITH_CUDA)
+  list(FILTER VOLCAST_API_SOURCES EXCLUDE REGEX "/cuda_[^/]*\\.cpp$")
+endif()
 add_library(volcast_api STATIC ${VOLCAST_API_SOURCES})
 target_link_libraries(volcast_api PUBLIC volcast_model volcast_io
                       PRIVATE volcast_cpu volcast_accel OpenMP::OpenMP_CXX volcast_warnings)
-if(VOLCAST_HAVE_CUDA)
+if(VOLCAST_WITH_CUDA)
   target_link_libraries(volcast_api PRIVATE volcast_cuda)
   target_compile_definitions(volcast_api PRIVATE VOLCAST_WITH_CUDA=1)
 else()

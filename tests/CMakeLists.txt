@@ -14,7 +14,7 @@ gtest_discover_tests(volcast_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600)
 
 # GPU tests: ctest label "gpu"; each skips with a message when no device is present.
-if(VOLCAST_HAVE_CUDA)
+if(TARGET volcast_cuda)
   file(GLOB VOLCAST_GPU_TEST_SOURCES CONFIGURE_DEPENDS gpu/*.cpp)
   if(VOLCAST_GPU_TEST_SOURCES)
     add_executable(volcast_gpu_tests ${VOLCAST_GPU_TEST_SOURCES})

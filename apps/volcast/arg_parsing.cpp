@@ -1,5 +1,6 @@
 #include "arg_parsing.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
@@ -33,6 +34,33 @@ std::vector<double> parseNumberList(const std::string& flag, const std::string& 
                                       (maxCount > minCount ? "-" + std::to_string(maxCount) : "") +
                                       " numbers, found " + std::to_string(out.size()) + " in '" +
                                       text + "'");
+  }
+  return out;
+}
+
+std::vector<int64_t> parseIntegerList(const std::string& flag, const std::string& text,
+                                      size_t count) {
+  std::vector<int64_t> out;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    const size_t comma = text.find(',', pos);
+    const std::string item =
+        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(item.c_str(), &end, 10);
+    if (item.empty() || end != item.c_str() + item.size() || errno == ERANGE) {
+      throw Error(ErrorKind::Usage, flag + ": expected " + std::to_string(count) +
+                                        " comma-separated whole numbers, found '" + text + "'");
+    }
+    out.push_back(int64_t(v));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (out.size() != count) {
+    throw Error(ErrorKind::Usage, flag + ": expected " + std::to_string(count) +
+                                      " whole numbers, found " + std::to_string(out.size()) +
+                                      " in '" + text + "'");
   }
   return out;
 }

@@ -1,6 +1,10 @@
 // volcast render: one image of a volume to PNG.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
 
 #include "arg_parsing.h"
 #include "commands.h"
@@ -16,7 +20,7 @@ namespace {
 struct RenderArgs {
   VolumeSourceArgs source;
   std::string output = "volcast.png";
-  std::string tf = "ct-soft-bone";
+  std::string tf;  // empty: "phantom" for the built-in demo volume, else "ct-soft-bone"
   std::string window, size = "512x512", camera = "30,20", background, light;
   std::string mode = "dvr", backend = "auto", ess = "none";
   double iso = std::numeric_limits<double>::quiet_NaN();
@@ -24,6 +28,13 @@ struct RenderArgs {
   int threads = 0, bits = 8, k = 4;
   bool jitter = false, noShading = false, ortho = false, stats = false;
 };
+
+std::string presetList() {
+  std::string names;
+  for (const std::string& n : TransferFunction::presetNames())
+    names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
 
 Backend parseBackend(const std::string& s) {
   if (s == "cpu") return Backend::Cpu;
@@ -67,7 +78,9 @@ int runRender(const RenderArgs& a) {
                 "--camera: distance must be positive, found " + std::to_string(cam[2]));
   }
 
-  TransferFunction tf = TransferFunction::fromSpec(a.tf);
+  const std::string tfSpec =
+      !a.tf.empty() ? a.tf : (a.source.file.empty() ? "phantom" : "ct-soft-bone");
+  TransferFunction tf = TransferFunction::fromSpec(tfSpec);
   if (!a.window.empty()) {
     const auto w = parseNumberList("--window", a.window, 2, 2);
     if (!(w[1] > w[0])) throw Error(ErrorKind::Usage, "--window: expected lo,hi with hi > lo");
@@ -113,9 +126,9 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
   addVolumeSourceOptions(*cmd, args->source);
   cmd->add_option("-o,--output", args->output, "Output PNG path")->capture_default_str();
   cmd->add_option("--tf", args->tf,
-                  "Transfer function: a preset (grayscale, ct-bone, ct-soft-bone, mri, cool-warm) "
-                  "or a JSON file")
-      ->capture_default_str();
+                  "Transfer function: a preset (" + presetList() +
+                      ") or a JSON file (default: phantom for the built-in volume, ct-soft-bone "
+                      "for files)");
   cmd->add_option("--window", args->window,
                   "Value window lo,hi of the TF (default: the volume's range)");
   cmd->add_option("--size", args->size, "Image size WxH (or N for NxN)")->capture_default_str();

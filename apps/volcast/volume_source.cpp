@@ -34,13 +34,8 @@ std::shared_ptr<Volume> loadVolumeSource(const VolumeSourceArgs& a) {
         throw Error(ErrorKind::Usage, "raw volumes need both --dims X,Y,Z and --type");
       }
       RawParams raw;
-      const auto d = parseNumberList("--dims", a.dims, 3, 3);
-      for (double x : d) {
-        if (x != double(int64_t(x))) {
-          throw Error(ErrorKind::Usage, "--dims: expected whole numbers, found '" + a.dims + "'");
-        }
-      }
-      raw.dims = {int64_t(d[0]), int64_t(d[1]), int64_t(d[2])};
+      const auto d = parseIntegerList("--dims", a.dims, 3);
+      raw.dims = {d[0], d[1], d[2]};  // zero, negative or absurd dims: the loader refuses them
       const auto t = parseVoxelType(a.type);
       if (!t)
         throw Error(ErrorKind::Usage, "--type: expected u8|u16|i16|f32, found '" + a.type + "'");

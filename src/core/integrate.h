@@ -33,6 +33,7 @@ struct RayState {
   int nextK = -2147483647;  // first lattice index not yet taken (segments never re-sample)
   int prevK = -2147483647;  // lattice index of prevValue (isosurface crossing test)
   float prevValue = 0.0f;
+  float hitT = -1.0f;  // isosurface: ray parameter of the refined hit; -1 when none
   int done = 0;
   unsigned samples = 0;  // samples taken (benchmarks count the work)
 };
@@ -104,6 +105,7 @@ VOLCAST_HDI void marchSegment(const Sampler& s, const Classifier& classify, cons
       if (st.prevK == k - 1 && (st.prevValue < p.isoValue) != (v < p.isoValue)) {
         const float th = refineCrossing(s, p, idxRay, t - p.dt, st.prevValue, t);
         const Vec3 ph = pointAt(idxRay, th);
+        st.hitT = th;
         Vec4 rgba = classify(normalizeScalar(p.isoValue, p.windowLo, p.windowInvWidth));
         rgba.w = 1.0f;
         st.acc = shadeSample(s, classify, p, rgba, ph, toEye);

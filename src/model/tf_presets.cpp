@@ -24,7 +24,7 @@ std::vector<ControlPoint> coolWarm() {
 }  // namespace
 
 std::vector<std::string> TransferFunction::presetNames() {
-  return {"grayscale", "ct-bone", "ct-soft-bone", "mri", "cool-warm"};
+  return {"grayscale", "ct-bone", "ct-soft-bone", "mri", "cool-warm", "phantom"};
 }
 
 TransferFunction TransferFunction::preset(const std::string& name) {
@@ -58,6 +58,22 @@ TransferFunction TransferFunction::preset(const std::string& name) {
                             std::nullopt, name);
   }
   if (name == "cool-warm") return TransferFunction(coolWarm(), std::nullopt, name);
+  if (name == "phantom") {
+    // For the built-in Shepp-Logan demo (window positions: skull 1.0, brain 0.2, inner
+    // ellipsoids 0.3 and 0.4, ventricles 0): a see-through skull, a faint blue brain with dark
+    // ventricles, and opaque orange inner ellipsoids, so the inside shows.
+    return TransferFunction({{0.0f, 0, 0, 0, 0},
+                             {0.14f, 0.25f, 0.40f, 0.90f, 0.0f},
+                             {0.20f, 0.25f, 0.40f, 0.90f, 0.0025f},
+                             {0.26f, 0.25f, 0.40f, 0.90f, 0.0f},
+                             {0.285f, 1.00f, 0.50f, 0.15f, 0.0f},
+                             {0.30f, 1.00f, 0.50f, 0.15f, 0.3f},
+                             {0.40f, 1.00f, 0.85f, 0.30f, 0.3f},
+                             {0.415f, 1.00f, 0.85f, 0.30f, 0.0f},
+                             {0.85f, 0.95f, 0.95f, 0.90f, 0.0f},
+                             {1.0f, 0.95f, 0.95f, 0.90f, 0.02f}},
+                            std::nullopt, name);
+  }
   std::string names;
   for (const std::string& n : presetNames())
     names += (names.empty() ? "" : ", ") + n;

@@ -1,6 +1,7 @@
 #include "volcast/transfer_function.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -144,7 +145,8 @@ TransferFunction TransferFunction::fromSpec(const std::string& spec) {
   for (const std::string& n : presetNames()) {
     if (n == spec) return preset(spec);
   }
-  if (spec.size() > 5 && spec.substr(spec.size() - 5) == ".json") return load(spec);
+  const bool looksLikeJson = spec.size() > 5 && spec.substr(spec.size() - 5) == ".json";
+  if (looksLikeJson || std::filesystem::is_regular_file(spec)) return load(spec);
   std::string names;
   for (const std::string& n : presetNames())
     names += (names.empty() ? "" : ", ") + n;
