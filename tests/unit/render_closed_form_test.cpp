@@ -1,8 +1,12 @@
 // The renderer against closed forms: a constant-density box has transmittance exp(-sigma L).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
+
+#include "core/camera_frame.h"
 
 #include "volcast/renderer.h"
 #include "volcast_testing/procedural.h"
@@ -28,25 +32,52 @@ BoxScene constantBoxScene(float alpha) {
   return s;
 }
 
-TEST(RenderClosedForm, ConstantBoxMatchesBeerLambertForSeveralSteps) {
-  const float alpha = 0.03f;
-  const double sigma = -std::log(1.0 - alpha);
-  BoxScene s = constantBoxScene(alpha);
+// Renders the box's central pixel at each step and returns its alpha.
+std::vector<float> centralAlphas(const BoxScene& s, const std::vector<float>& steps) {
   auto r = Renderer::create(Backend::Cpu);
   r->setVolume(s.volume);
-  for (float step : {0.25f, 0.5f, 1.0f, 2.0f}) {
+  std::vector<float> out;
+  for (float step : steps) {
     RenderOptions o;
     o.width = o.height = 9;
     o.shading = false;
     o.stepVoxels = step;
     o.terminationAlpha = 1.0f;
     o.background = {0, 0, 0, 0};
-    const Image img = r->render(s.camera, s.tf, o, nullptr);
-    const float a = img.at(4, 4)[3];
-    const double exact = 1.0 - std::exp(-sigma * s.length);
-    // The lattice covers L to within one step: |error| <= sigma * step * T.
-    EXPECT_NEAR(a, exact, sigma * step * (1 - exact) + 1e-4) << "step " << step;
+    out.push_back(r->render(s.camera, s.tf, o, nullptr).at(4, 4)[3]);
   }
+  return out;
+}
+
+const std::vector<float> kSteps = {0.1f, 0.25f, 0.5f, 1.0f, 2.0f};
+
+TEST(RenderClosedForm, ConstantBoxMatchesBeerLambertForSeveralSteps) {
+  for (float alpha : {0.01f, 0.03f, 0.1f}) {
+    const double sigma = -std::log(1.0 - alpha);
+    const BoxScene s = constantBoxScene(alpha);
+    const std::vector<float> a = centralAlphas(s, kSteps);
+    const double exact = 1.0 - std::exp(-sigma * s.length);
+    for (size_t i = 0; i < kSteps.size(); ++i) {
+      // Point samples cover L to within one step: |error| <= sigma * step * T.
+      EXPECT_NEAR(a[i], exact, sigma * kSteps[i] * (1 - exact) + 1e-4)
+          << "alpha " << alpha << " step " << kSteps[i];
+    }
+  }
+}
+
+TEST(RenderClosedForm, OpacityCorrectionMakesTheResultStepIndependent) {
+  // Stated tolerance: any two steps agree to sigma * (largest step) * T + 1e-4, because each
+  // result stands for a length between L and L + step. Without the correction the results
+  // would differ by far more (0.25 voxels: 1 - 0.97^160 = 0.992; 2 voxels: 1 - 0.97^20 = 0.46).
+  const float alpha = 0.03f;
+  const double sigma = -std::log(1.0 - alpha);
+  const BoxScene s = constantBoxScene(alpha);
+  const std::vector<float> a = centralAlphas(s, kSteps);
+  const double transmittance = std::exp(-sigma * s.length);
+  const double tolerance = sigma * kSteps.back() * transmittance + 1e-4;
+  const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+  EXPECT_LE(*hi - *lo, tolerance) << "alphas from " << *lo << " to " << *hi;
+  EXPECT_LT(tolerance, 0.02);  // and that tolerance is tight
 }
 
 TEST(RenderClosedForm, EarlyTerminationChangesAPixelByAtMostOneMinusThreshold) {
@@ -67,24 +98,68 @@ TEST(RenderClosedForm, EarlyTerminationChangesAPixelByAtMostOneMinusThreshold) {
   }
 }
 
-TEST(RenderDeterminism, SameImageForAnyThreadCount) {
+bool identical(const Image& a, const Image& b) {
+  return a.width() == b.width() && a.height() == b.height() &&
+         std::memcmp(a.data(), b.data(), a.floatCount() * sizeof(float)) == 0;
+}
+
+TEST(RenderDeterminism, SameImageForAnyThreadCountInEveryMode) {
   auto vol = std::make_shared<Volume>(testing::sheppLogan(48));
   auto r = Renderer::create(Backend::Cpu);
   r->setVolume(vol);
   const Camera cam = Camera::orbit(*vol, 35, 25);
   const TransferFunction tf = TransferFunction::preset("ct-soft-bone");
+  for (RenderMode mode : {RenderMode::Dvr, RenderMode::Mip, RenderMode::Iso}) {
+    RenderOptions o;
+    o.width = 67;
+    o.height = 45;
+    o.mode = mode;
+    o.isoValue = 40;
+    o.jitter = true;
+    o.tileWidth = 8;  // more tiles than threads, so the schedule really varies
+    std::vector<Image> images;
+    for (int t : {1, 2, 7}) {
+      o.threads = t;
+      RenderStats stats;
+      images.push_back(r->render(cam, tf, o, &stats));
+      EXPECT_EQ(stats.threads, t);
+    }
+    for (size_t i = 1; i < images.size(); ++i) {
+      EXPECT_TRUE(identical(images[0], images[i]))
+          << toString(mode) << " differs at " << (i == 1 ? 2 : 7) << " threads";
+    }
+  }
+}
+
+TEST(RenderDeterminism, JitterIsDeterministicPerPixelAndOffByDefault) {
+  auto vol = std::make_shared<Volume>(testing::sheppLogan(40));
+  auto r = Renderer::create(Backend::Cpu);
+  r->setVolume(vol);
+  const Camera cam = Camera::orbit(*vol, 10, 30);
+  const TransferFunction tf = TransferFunction::preset("phantom");
   RenderOptions o;
-  o.width = 67;
-  o.height = 45;
+  o.width = o.height = 40;
+  EXPECT_FALSE(o.jitter);
+  const Image plain = r->render(cam, tf, o, nullptr);
   o.jitter = true;
-  std::vector<Image> images;
-  for (int t : {1, 2, 7}) {
-    o.threads = t;
-    images.push_back(r->render(cam, tf, o, nullptr));
+  const Image j1 = r->render(cam, tf, o, nullptr);
+  const Image j2 = r->render(cam, tf, o, nullptr);
+  o.jitterSeed = 17;
+  const Image j3 = r->render(cam, tf, o, nullptr);
+  EXPECT_TRUE(identical(j1, j2));
+  EXPECT_FALSE(identical(plain, j1));
+  EXPECT_FALSE(identical(j1, j3));
+  // The offsets are spread over [0, 1): mean near 1/2, no value outside.
+  double sum = 0;
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const float u = core::pixelJitter(x, y, 0);
+      ASSERT_GE(u, 0.0f);
+      ASSERT_LT(u, 1.0f);
+      sum += u;
+    }
   }
-  for (size_t i = 1; i < images.size(); ++i) {
-    ASSERT_EQ(0, std::memcmp(images[0].data(), images[i].data(), images[0].floatCount() * 4));
-  }
+  EXPECT_NEAR(sum / 4096.0, 0.5, 0.02);
 }
 
 }  // namespace
