@@ -123,6 +123,8 @@ namespace {
 void addRenderCommand(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG image");
+  // A flag given twice takes the last value (scripts pass defaults that users may override).
+  cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   addVolumeSourceOptions(*cmd, args->source);
   cmd->add_option("-o,--output", args->output, "Output PNG path")->capture_default_str();
   cmd->add_option("--tf", args->tf,
