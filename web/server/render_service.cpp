@@ -132,6 +132,12 @@ RenderServiceStats RenderService::stats() const {
 bool RenderService::pick(Clock::time_point now, Job& job, Clock::time_point& wake) {
   wake = Clock::time_point::max();
   if (clients_.empty()) return false;
+  // Clients moving at once share the interactive budget: each round of their frames together
+  // should take about interactiveTargetMs.
+  int active = 0;
+  for (const auto& [id, c] : clients_)
+    active += c->version != c->renderedVersion || now < c->restAt;
+  const double budgetMs = settings_.interactiveTargetMs / std::max(active, 1);
   // Round robin: start after the client served last.
   auto it = clients_.upper_bound(lastServed_);
   for (size_t n = 0; n < clients_.size(); ++n, ++it) {
@@ -165,7 +171,7 @@ bool RenderService::pick(Clock::time_point now, Job& job, Clock::time_point& wak
       } else {
         while (job.scale < settings_.maxCoarseScale &&
                cost * costUnits(c.state.width / job.scale, c.state.height / job.scale, coarseStep) >
-                   settings_.interactiveTargetMs) {
+                   budgetMs) {
           ++job.scale;
         }
       }

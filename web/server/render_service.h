@@ -5,7 +5,7 @@
 // Progressive refinement: while a client's input is interactive (and for refineDelay after),
 // frames are coarse (image size / scale, step x coarseStepFactor, JPEG), the scale chosen from
 // the measured cost so a frame fits interactiveTargetMs; when the view rests, one full-quality
-// lossless PNG follows.
+// lossless PNG follows. Clients moving at the same time share that budget.
 #pragma once
 
 #include <chrono>
