@@ -1,6 +1,8 @@
-# ASan + UBSan for the CPU code (the sanitizer preset; part of .ci/run).
+# ASan + UBSan for the CPU code (the sanitize preset; part of scripts/test.sh and so of .ci/run).
+# UBSan findings abort (no recovery) so ctest sees them as failures.
 if(VOLCAST_SANITIZE)
   set(_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:${_san}>)
+  # Quoted: the list stays one generator expression (unquoted, its ';' would split it).
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:${_san}>")
   add_link_options(${_san})
 endif()

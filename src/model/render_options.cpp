@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "volcast/error.h"
 
@@ -32,6 +33,16 @@ void RenderOptions::validate() const {
   if (threads < 0 || threads > 1024) bad("threads", "0 (all) .. 1024", threads);
   if (tableSize < 2 || tableSize > 65536) bad("table size", "2..65536", tableSize);
   if (!(shininess >= 1.0f && shininess <= 1024.0f)) bad("shininess", "1..1024", shininess);
+  const std::pair<const char*, float> terms[] = {
+      {"ambient", ambient}, {"diffuse", diffuse}, {"specular", specular}};
+  for (const auto& [name, k] : terms) {
+    if (!(k >= 0.0f && k <= 10.0f)) bad(name, "0..10", k);
+  }
+  if (lightDirection) {
+    const auto& l = *lightDirection;
+    const float len2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+    if (!std::isfinite(len2) || !(len2 > 0.0f)) bad("light direction", "a non-zero vector", len2);
+  }
 }
 
 std::string_view toString(RenderMode m) noexcept {

@@ -136,6 +136,9 @@ TEST(ModelRenderOptions, OtherOutOfRangeOptionsNameTheirField) {
   refuse([](RenderOptions& o) { o.threads = -1; }, "threads");
   refuse([](RenderOptions& o) { o.isoValue = INFINITY; }, "iso");
   refuse([](RenderOptions& o) { o.tableSize = 1; }, "table size");
+  refuse([](RenderOptions& o) { o.ambient = -0.5f; }, "ambient");
+  refuse([](RenderOptions& o) { o.specular = std::nanf(""); }, "specular");
+  refuse([](RenderOptions& o) { o.lightDirection = std::array<float, 3>{0, 0, 0}; }, "light");
 }
 
 }  // namespace
