@@ -30,15 +30,24 @@ struct DenseGrid {
     return float(data[i]) * scale;
   }
 
-  // Trilinear interpolation with float weights (the strict reference path).
+  // Trilinear interpolation with float weights (the strict reference path). The eight corners
+  // are clamped per axis once (clamp-to-edge), then read through three row offsets.
   VOLCAST_HDI float sample(Vec3 p) const {
     const float fx = floorf(p.x), fy = floorf(p.y), fz = floorf(p.z);
     const int x = int(fx), y = int(fy), z = int(fz);
     const float wx = p.x - fx, wy = p.y - fy, wz = p.z - fz;
-    const float c000 = fetch(x, y, z), c100 = fetch(x + 1, y, z);
-    const float c010 = fetch(x, y + 1, z), c110 = fetch(x + 1, y + 1, z);
-    const float c001 = fetch(x, y, z + 1), c101 = fetch(x + 1, y, z + 1);
-    const float c011 = fetch(x, y + 1, z + 1), c111 = fetch(x + 1, y + 1, z + 1);
+    const int64_t x0 = clampi(x, 0, dims.x - 1), x1 = clampi(x + 1, 0, dims.x - 1);
+    const int64_t y0 = clampi(y, 0, dims.y - 1), y1 = clampi(y + 1, 0, dims.y - 1);
+    const int64_t z0 = clampi(z, 0, dims.z - 1), z1 = clampi(z + 1, 0, dims.z - 1);
+    const int64_t sx = dims.x, sxy = int64_t(dims.x) * dims.y;
+    const T* r00 = data + z0 * sxy + y0 * sx;  // rows (y0, z0), (y1, z0), (y0, z1), (y1, z1)
+    const T* r10 = data + z0 * sxy + y1 * sx;
+    const T* r01 = data + z1 * sxy + y0 * sx;
+    const T* r11 = data + z1 * sxy + y1 * sx;
+    const float c000 = float(r00[x0]) * scale, c100 = float(r00[x1]) * scale;
+    const float c010 = float(r10[x0]) * scale, c110 = float(r10[x1]) * scale;
+    const float c001 = float(r01[x0]) * scale, c101 = float(r01[x1]) * scale;
+    const float c011 = float(r11[x0]) * scale, c111 = float(r11[x1]) * scale;
     const float c00 = lerpf(c000, c100, wx), c10 = lerpf(c010, c110, wx);
     const float c01 = lerpf(c001, c101, wx), c11 = lerpf(c011, c111, wx);
     return lerpf(lerpf(c00, c10, wy), lerpf(c01, c11, wy), wz);
