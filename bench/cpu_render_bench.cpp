@@ -2,6 +2,8 @@
 // 512 x 512, DVR shaded and unshaded, at each thread count. Per configuration: one warm-up
 // frame, then the median (and min/max) ms/frame over --reps frames; samples/s counts volume
 // reconstructions (gradient taps excluded) over the rendering stage; rays/s over the frame.
+// The CPU time of the process per frame is kept too: on a shared machine wall time also counts
+// the waits for a core, CPU time much less so (samples per CPU-second is the steadier figure).
 // Prints a table and writes JSON.
 //   bench_cpu_render_bench [--size 512] [--volume 256] [--reps 7] [--threads 1,2] [--step 0.5]
 //                          [--json cpu_render_bench.json]
@@ -82,6 +84,13 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// CPU time of the whole process (all threads), in ms.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 std::string loadAverage() {
   std::ifstream in("/proc/loadavg");
   std::string a, b, c;
@@ -112,8 +121,8 @@ int main(int argc, char** argv) {
               args.volume, args.step);
   std::printf("device: %s; load average at start: %s\n\n", renderer->deviceName().c_str(),
               loadAverage().c_str());
-  std::printf("%-14s %7s %10s %10s %10s %12s %11s\n", "mode", "threads", "ms/frame", "min ms",
-              "max ms", "Msamples/s", "Mrays/s");
+  std::printf("%-14s %7s %10s %10s %10s %12s %11s %10s %14s\n", "mode", "threads", "ms/frame",
+              "min ms", "max ms", "Msamples/s", "Mrays/s", "CPU ms", "Msamples/CPUs");
   for (const bool shaded : {true, false}) {
     for (const int threads : args.threads) {
       RenderOptions o;
@@ -124,10 +133,12 @@ int main(int argc, char** argv) {
       o.threads = threads;
       RenderStats warm;
       renderer->render(camera, tf, o, &warm);
-      std::vector<double> total, stage1, stage2;
+      std::vector<double> total, stage1, stage2, cpuMs;
       RenderStats s;
       for (int r = 0; r < args.reps; ++r) {
+        const double cpu0 = processCpuMs();
         renderer->render(camera, tf, o, &s);
+        cpuMs.push_back(processCpuMs() - cpu0);
         total.push_back(s.totalMs);
         stage1.push_back(s.stage1Ms);
         stage2.push_back(s.stage2Ms);
@@ -135,11 +146,12 @@ int main(int argc, char** argv) {
       const double ms = median(total), ms2 = median(stage2);
       const double samplesPerS = double(s.samples) / (ms2 * 1e-3);
       const double raysPerS = double(s.rays) / (ms * 1e-3);
+      const double cpu = median(cpuMs), samplesPerCpuS = double(s.samples) / (cpu * 1e-3);
       const char* mode = shaded ? "dvr-shaded" : "dvr-unshaded";
-      std::printf("%-14s %7d %10.1f %10.1f %10.1f %12.2f %11.3f\n", mode, s.threads, ms,
-                  *std::min_element(total.begin(), total.end()),
+      std::printf("%-14s %7d %10.1f %10.1f %10.1f %12.2f %11.3f %10.1f %14.2f\n", mode, s.threads,
+                  ms, *std::min_element(total.begin(), total.end()),
                   *std::max_element(total.begin(), total.end()), samplesPerS * 1e-6,
-                  raysPerS * 1e-6);
+                  raysPerS * 1e-6, cpu, samplesPerCpuS * 1e-6);
       runs.push_back({{"mode", mode},
                       {"threads", s.threads},
                       {"ms_per_frame_median", ms},
@@ -150,6 +162,8 @@ int main(int argc, char** argv) {
                       {"samples_per_s", samplesPerS},
                       {"rays_per_frame", s.rays},
                       {"rays_per_s", raysPerS},
+                      {"cpu_ms_per_frame_median", cpu},
+                      {"samples_per_cpu_s", samplesPerCpuS},
                       {"skipped_fraction", s.skippedFraction}});
     }
   }
