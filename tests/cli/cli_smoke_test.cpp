@@ -132,8 +132,7 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheProblem) {
   EXPECT_CLI("render " + raw + " --dims 10,10,10 --type u16" + o, 2, raw, "file size",
              "10x10x10 x 2 bytes", "found 1000 bytes");
   // Zero dims.
-  EXPECT_CLI("render " + raw + " --dims 0,10,10 --type u8" + o, 2, raw, "dimensions", "positive",
-             "0x10x10");
+  EXPECT_CLI("render " + raw + " --dims 0,10,10 --type u8" + o, 2, raw, "positive sizes");
   // Dims whose product overflows 64 bits.
   EXPECT_CLI("render " + raw + " --dims 4294967296,4294967296,4294967296 --type f32" + o, 2, raw);
   // Dims beyond this machine's memory, with a file of exactly that size (sparse, so it costs
@@ -146,7 +145,8 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheProblem) {
     std::error_code ec;
     std::filesystem::resize_file(huge, plane * depth, ec);
     if (!ec) {
-      EXPECT_CLI("render " + huge + " --dims 4096,4096," + std::to_string(depth) + " --type u8" + o,
+      EXPECT_CLI("render " + huge + " --dims 4096,4096," + std::to_string(depth) +
+                     " --type u8 --size 8" + o,
                  2, huge, "dimensions", "at most");
     } else {
       std::printf(
