@@ -87,7 +87,7 @@ int runRender(const RenderArgs& a) {
   renderer->setVolume(volume);
   RenderStats stats;
   const Image image = renderer->render(camera, tf, o, &stats);
-  writePng(a.output, image, a.bits);
+  writeImage(a.output, image, a.bits);  // .exr: OpenEXR float (half with --bits 16)
   const std::string path = std::filesystem::absolute(a.output).string();
   std::printf("wrote %s\n  image %dx%d, backend %s (%s, %d threads), render %.1f ms\n",
               path.c_str(), o.width, o.height, stats.backend.c_str(), stats.device.c_str(),

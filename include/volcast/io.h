@@ -1,9 +1,20 @@
 // Reading volumes and writing images.
+//
+// World frame: every reader returns geometry in LPS millimetres (DICOM's frame: +x towards the
+// patient's left, +y posterior, +z superior); RAS formats (NIfTI, MGH, NRRD "RAS") are converted.
+// Voxels are reoriented into the renderer's axis-aligned frame: index axes are permuted and
+// flipped so that each points along +x, +y, +z as nearly as possible, origin is the world
+// position of the new voxel (0,0,0), and the remaining rotation (oblique files) is kept in
+// Volume::direction. Data without an anatomical frame (most sci-vis files) keeps its axes.
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "volcast/image.h"
 #include "volcast/volume.h"
@@ -27,14 +38,70 @@ struct LoadOptions {
   std::optional<std::string> format;  // override detection by extension/magic
   std::optional<RawParams> raw;       // for raw files
   bool progress = true;               // progress bar on a terminal for slow loads
+  // Where readers put notes (type conversions, repaired file defects, reorientation).
+  // Null: each note is printed to stderr as "volcast: note: ...".
+  std::vector<std::string>* notes = nullptr;
+  // Ceiling for the voxel bytes (default: the machine's physical memory).
+  std::optional<uint64_t> maxBytes;
+  // OpenVDB: the grid to read (default: the first scalar float grid).
+  std::string gridName;
 };
 
-// Any supported format, chosen by extension and magic bytes (raw needs options.raw).
+// Any supported format, chosen by --format, else by extension, else by magic bytes (raw needs
+// options.raw, a sidecar FILE.json, or dims and type in the file name like name_64x64x32_uint8).
+// A folder is a DICOM series or a vtk.js HttpDataSetReader folder (index.json).
 Volume loadVolume(const std::string& path, const LoadOptions& options = {});
+
+// The format name loadVolume would use ("nrrd", "metaimage", "nifti", "mgh", "dicom", "vtk",
+// "vti", "slc", "tiff", "vdb", "vtkjs", "raw"), or empty when unrecognised.
+std::string detectVolumeFormat(const std::string& path, const LoadOptions& options = {});
+
+struct FormatSupport {
+  std::string name;        // as --format takes it
+  std::string extensions;  // for help texts
+  bool available = true;   // false: its optional library was not found at build time
+  std::string library;     // the library it goes through, if any
+};
+std::vector<FormatSupport> volumeFormats();
+
+// NRRD output (attached .nrrd, or .nhdr with a detached .raw / .raw.gz next to it), LPS space
+// directions and origin from the volume's geometry.
+enum class NrrdEncoding { Raw, Gzip };
+void writeNrrd(const std::string& path, const Volume& volume,
+               NrrdEncoding encoding = NrrdEncoding::Gzip);
 
 // 8-bit sRGB or 16-bit linear PNG, RGBA.
 void writePng(const std::string& path, const Image& image, int bitDepth = 8);
 // Reads an 8-bit RGBA/RGB PNG back into linear float (golden tests).
 Image readPng(const std::string& path);
+
+// OpenEXR RGBA, linear, premultiplied (EXR's own convention); 32-bit float, or half when asked.
+// Throws a Runtime error when volcast was built without OpenEXR (see exrAvailable()).
+void writeExr(const std::string& path, const Image& image, bool half = false);
+bool exrAvailable() noexcept;
+// Reads an OpenEXR RGBA file (tests, tools).
+Image readExr(const std::string& path);
+
+// Render output by extension: .exr -> OpenEXR (bitDepth 16: half, else float), anything else ->
+// PNG with bitDepth 8 or 16.
+void writeImage(const std::string& path, const Image& image, int bitDepth = 8);
+
+// What `volcast info` prints: value statistics of a volume.
+struct VolumeSummary {
+  ValueRange range;
+  double mean = 0, stddev = 0;
+  std::array<double, 5> percentiles{};  // 1, 25, 50, 75, 99 % (from the histogram)
+  std::vector<uint64_t> histogram;      // equal-width bins over range
+  double threshold = 0;                 // the emptiness threshold used
+  double fractionBelow = 0;             // voxels <= threshold / all voxels
+  uint64_t nonFinite = 0;               // NaN / Inf voxels (float volumes)
+};
+// threshold: default min + 1 % of the range (the datasets README's "empty").
+VolumeSummary summarizeVolume(const Volume& volume, int bins = 16,
+                              std::optional<double> threshold = std::nullopt);
+
+// The anatomical letters the index axes point towards, e.g. "LPS" or "RAI"; lower case marks an
+// oblique axis (off its nearest world axis by more than ~1 degree).
+std::string orientationCode(const std::array<float, 9>& direction);
 
 }  // namespace volcast

@@ -1,40 +1,171 @@
-// Headerless raw volumes: dims, type, spacing and byte order come from the caller.
+// Headerless raw volumes: dims, type, spacing and byte order come from the caller's flags, from
+// a small JSON sidecar (FILE.json), or from the file name (name_64x64x32_uint8.raw).
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
-#include "io/byte_order.h"
+#include "io/readers.h"
+#include "io/streams.h"
+#include "io/text_fields.h"
+#include "io/volume_builder.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
 
 namespace volcast {
 
-Volume loadRaw(const std::string& path, const RawParams& p) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throwBadInput(path, "file", "a readable raw volume", ec.message());
-  // Check dims (and refuse absurd ones) before comparing sizes or allocating.
-  Volume v = [&] {
-    const long double need = (long double)p.dims.x * p.dims.y * p.dims.z * voxelSize(p.type);
-    if (p.dims.x > 0 && p.dims.y > 0 && p.dims.z > 0 &&
-        need + (long double)p.headerBytes != (long double)size) {
-      throwBadInput(path, "file size",
-                    std::to_string(p.headerBytes) + " + " + std::to_string(p.dims.x) + "x" +
-                        std::to_string(p.dims.y) + "x" + std::to_string(p.dims.z) + " x " +
-                        std::to_string(voxelSize(p.type)) + " bytes (" +
-                        std::string(toString(p.type)) + ")",
-                    std::to_string(size) + " bytes");
+namespace io {
+
+namespace {
+
+struct RawDescription {
+  Dims dims;
+  StoredType type = StoredType::U8;
+  std::array<double, 3> spacing{1, 1, 1}, origin{0, 0, 0};
+  Endian endian = Endian::Little;
+  uint64_t headerBytes = 0;
+};
+
+std::optional<StoredType> rawTypeName(std::string_view s) {
+  const std::string t = toLower(s);
+  if (t == "uint8" || t == "u8" || t == "uchar" || t == "ubyte") return StoredType::U8;
+  if (t == "int8" || t == "i8" || t == "char" || t == "byte") return StoredType::I8;
+  if (t == "uint16" || t == "u16" || t == "ushort") return StoredType::U16;
+  if (t == "int16" || t == "i16" || t == "short") return StoredType::I16;
+  if (t == "uint32" || t == "u32" || t == "uint") return StoredType::U32;
+  if (t == "int32" || t == "i32" || t == "int") return StoredType::I32;
+  if (t == "float32" || t == "f32" || t == "float") return StoredType::F32;
+  if (t == "float64" || t == "f64" || t == "double") return StoredType::F64;
+  return std::nullopt;
+}
+
+Volume readRawDescription(const std::shared_ptr<MappedFile>& f, const RawDescription& d,
+                          const LoadContext& ctx, const std::string& dimsField) {
+  const int64_t dims[3] = {d.dims.x, d.dims.y, d.dims.z};
+  checkDims(ctx.path, dimsField, dims, 3);
+  const long double need = (long double)d.dims.x * d.dims.y * d.dims.z * storedSize(d.type);
+  if (need + (long double)d.headerBytes != (long double)f->size()) {
+    throwBadInput(ctx.path, "file size",
+                  std::to_string(d.headerBytes) + " + " + std::to_string(d.dims.x) + "x" +
+                      std::to_string(d.dims.y) + "x" + std::to_string(d.dims.z) + " x " +
+                      std::to_string(storedSize(d.type)) + " bytes (" +
+                      std::string(storedName(d.type)) + ")",
+                  std::to_string(f->size()) + " bytes");
+  }
+  VolumeSpec spec;
+  spec.geometry.dims = d.dims;
+  spec.geometry.spacing = d.spacing;
+  spec.geometry.origin = d.origin;
+  spec.stored = d.type;
+  spec.endian = d.endian;
+  spec.dimsField = dimsField;
+  spec.maxDecodedBytes = (long double)f->size();
+  spec.dataWhat = "raw data";
+  if (auto v = tryWrapMapped(spec, f, d.headerBytes, ctx)) return std::move(*v);
+  VolumeBuilder b(spec, ctx);
+  SpanReader r(f->bytes().subspan(std::size_t(d.headerBytes)));
+  Progress progress = ctx.progress(f->size());
+  pumpVoxels(r, b.writer(), b.storedBytes(), ctx.path, "data", &progress);
+  return b.finish();
+}
+
+RawDescription fromSidecar(const std::string& sidecar, const std::string& rawPath) {
+  std::ifstream in(sidecar);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throwBadInput(sidecar, "JSON", "a raw-volume description", e.what());
+  }
+  RawDescription d;
+  try {
+    const auto dims = j.at("dims").get<std::vector<int64_t>>();
+    if (dims.size() != 3) throwBadInput(sidecar, "dims", "3 sizes", std::to_string(dims.size()));
+    d.dims = {dims[0], dims[1], dims[2]};
+    const std::string type = j.at("type").get<std::string>();
+    const auto t = rawTypeName(type);
+    if (!t)
+      throwBadInput(sidecar, "type", "uint8|int8|uint16|int16|uint32|int32|float32|float64",
+                    quote(type));
+    d.type = *t;
+    if (j.contains("spacing")) {
+      const auto s = j["spacing"].get<std::vector<double>>();
+      if (s.size() != 3) throwBadInput(sidecar, "spacing", "3 numbers", std::to_string(s.size()));
+      d.spacing = {s[0], s[1], s[2]};
     }
-    return Volume::allocate(p.dims, p.type, path);
-  }();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throwBadInput(path, "file", "a readable raw volume", "cannot open");
-  in.seekg(std::streamoff(p.headerBytes));
-  in.read(reinterpret_cast<char*>(v.mutableData()), std::streamsize(v.byteSize()));
-  if (!in) throwBadInput(path, "data", std::to_string(v.byteSize()) + " bytes", "a short read");
-  if (p.endian == Endian::Big) io::swapToNative(v.mutableData(), v.voxelCount(), voxelSize(p.type));
-  v.spacing = p.spacing;
-  v.source = path;
-  return v;
+    if (j.contains("origin")) {
+      const auto o = j["origin"].get<std::vector<double>>();
+      if (o.size() != 3) throwBadInput(sidecar, "origin", "3 numbers", std::to_string(o.size()));
+      d.origin = {o[0], o[1], o[2]};
+    }
+    if (j.contains("endian")) {
+      const std::string e = j["endian"].get<std::string>();
+      if (e != "little" && e != "big") throwBadInput(sidecar, "endian", "little|big", quote(e));
+      d.endian = e == "big" ? Endian::Big : Endian::Little;
+    }
+    if (j.contains("headerBytes")) d.headerBytes = j["headerBytes"].get<uint64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throwBadInput(sidecar, "JSON fields",
+                  "dims [x,y,z], type, optional spacing/origin/endian/headerBytes", e.what());
+  }
+  (void)rawPath;
+  return d;
+}
+
+}  // namespace
+
+Volume readRawWith(const std::shared_ptr<MappedFile>& f, const RawParams& p,
+                   const LoadContext& ctx) {
+  RawDescription d;
+  d.dims = p.dims;
+  d.type = storedFromVoxel(p.type);
+  d.spacing = {p.spacing[0], p.spacing[1], p.spacing[2]};
+  d.endian = p.endian;
+  d.headerBytes = p.headerBytes;
+  return readRawDescription(f, d, ctx, "--dims");
+}
+
+Volume readRawDescribed(const std::string& path, const LoadContext& ctx) {
+  const std::string sidecar = path + ".json";
+  if (std::filesystem::exists(sidecar)) {
+    const RawDescription d = fromSidecar(sidecar, path);
+    return readRawDescription(MappedFile::open(path), d, ctx, sidecar + " dims");
+  }
+  // name_64x64x32_uint8.raw: dims and type in the name (kan_inr, Open SciVis naming).
+  const std::string stem = std::filesystem::path(path).filename().string();
+  static const std::regex kDims(R"((\d+)x(\d+)x(\d+))");
+  std::smatch m;
+  if (std::regex_search(stem, m, kDims)) {
+    std::optional<StoredType> type;
+    static const std::regex kWord(R"([A-Za-z0-9]+)");
+    for (auto it = std::sregex_iterator(stem.begin(), stem.end(), kWord);
+         it != std::sregex_iterator() && !type; ++it)
+      type = rawTypeName(it->str());
+    if (type) {
+      RawDescription d;
+      const int64_t x = intField(path, "file name dims", m[1].str());
+      const int64_t y = intField(path, "file name dims", m[2].str());
+      const int64_t z = intField(path, "file name dims", m[3].str());
+      d.dims = {x, y, z};
+      d.type = *type;
+      ctx.note("raw dims " + m.str(0) + " and type " + std::string(storedName(*type)) +
+               " taken from the file name (spacing 1,1,1)");
+      return readRawDescription(MappedFile::open(path), d, ctx, "file name dims");
+    }
+  }
+  throw Error(ErrorKind::Usage,
+              path + ": raw volumes need --dims X,Y,Z and --type u8|u16|i16|f32, a sidecar " +
+                  sidecar + ", or dims and type in the name (name_64x64x32_uint8.raw)");
+}
+
+}  // namespace io
+
+Volume loadRaw(const std::string& path, const RawParams& params) {
+  LoadOptions o;
+  o.raw = params;
+  o.format = "raw";
+  return loadVolume(path, o);
 }
 
 }  // namespace volcast

@@ -1,0 +1,150 @@
+// volcast info: what a volume file holds — geometry, voxel type, value statistics, histogram,
+// memory and how empty it is (the fraction of voxels at or below a threshold).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "commands.h"
+#include "volcast/error.h"
+#include "volcast/io.h"
+#include "volume_source.h"
+
+namespace volcast::cli {
+
+namespace {
+
+struct InfoArgs {
+  VolumeSourceArgs source;
+  double threshold = std::nan("");
+  int bins = 16;
+  bool json = false, formats = false;
+};
+
+std::string bytesText(uint64_t b) {
+  char buf[64];
+  if (b >= (uint64_t(1) << 30)) {
+    std::snprintf(buf, sizeof buf, "%.2f GiB", double(b) / double(uint64_t(1) << 30));
+  } else if (b >= (uint64_t(1) << 20)) {
+    std::snprintf(buf, sizeof buf, "%.2f MiB", double(b) / double(uint64_t(1) << 20));
+  } else {
+    std::snprintf(buf, sizeof buf, "%.1f KiB", double(b) / 1024.0);
+  }
+  return buf;
+}
+
+int printFormats() {
+  std::printf("volume formats (--format NAME):\n");
+  for (const FormatSupport& f : volumeFormats()) {
+    std::printf("  %-10s %-58s %s\n", f.name.c_str(), f.extensions.c_str(),
+                f.available ? (f.library.empty() ? "built in" : ("via " + f.library).c_str())
+                            : ("OFF (built without " + f.library + ")").c_str());
+  }
+  std::printf("image outputs: .png (8-bit sRGB, 16-bit linear), .exr %s\n",
+              exrAvailable() ? "(float/half, OpenEXR)" : "(OFF: built without OpenEXR)");
+  return 0;
+}
+
+int runInfo(const InfoArgs& a) {
+  if (a.formats) return printFormats();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::shared_ptr<Volume> v = loadVolumeSource(a.source);
+  const double loadMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const VolumeSummary s = summarizeVolume(
+      *v, a.bins, std::isnan(a.threshold) ? std::nullopt : std::optional<double>(a.threshold));
+  const Dims d = v->dims();
+  LoadOptions detectOptions;
+  if (!a.source.format.empty()) detectOptions.format = a.source.format;
+  const std::string format =
+      a.source.file.empty() ? "demo phantom" : detectVolumeFormat(a.source.file, detectOptions);
+  const std::string orient = orientationCode(v->direction);
+  if (a.json) {
+    std::printf(
+        "{\"file\": \"%s\", \"format\": \"%s\", \"dims\": [%lld, %lld, %lld], "
+        "\"type\": \"%s\",\n",
+        v->source.c_str(), format.c_str(), (long long)d.x, (long long)d.y, (long long)d.z,
+        std::string(toString(v->type())).c_str());
+    std::printf(" \"spacing\": [%.9g, %.9g, %.9g], \"origin\": [%.9g, %.9g, %.9g],\n",
+                v->spacing[0], v->spacing[1], v->spacing[2], v->origin[0], v->origin[1],
+                v->origin[2]);
+    std::printf(" \"direction\": [");
+    for (int i = 0; i < 9; ++i)
+      std::printf("%s%.9g", i ? ", " : "", v->direction[i]);
+    std::printf("], \"orientation\": \"%s\",\n", orient.c_str());
+    std::printf(" \"min\": %.17g, \"max\": %.17g, \"mean\": %.9g, \"stddev\": %.9g,\n", s.range.min,
+                s.range.max, s.mean, s.stddev);
+    std::printf(
+        " \"percentiles\": {\"1\": %.9g, \"25\": %.9g, \"50\": %.9g, \"75\": %.9g, "
+        "\"99\": %.9g},\n",
+        s.percentiles[0], s.percentiles[1], s.percentiles[2], s.percentiles[3], s.percentiles[4]);
+    std::printf(" \"histogram\": [");
+    for (std::size_t i = 0; i < s.histogram.size(); ++i)
+      std::printf("%s%llu", i ? ", " : "", (unsigned long long)s.histogram[i]);
+    std::printf(
+        "],\n \"bytes\": %llu, \"threshold\": %.9g, \"fraction_below\": %.9g, "
+        "\"non_finite\": %llu, \"load_ms\": %.1f}\n",
+        (unsigned long long)v->byteSize(), s.threshold, s.fractionBelow,
+        (unsigned long long)s.nonFinite, loadMs);
+    return 0;
+  }
+  std::printf("file         %s\n", v->source.c_str());
+  std::printf("format       %s\n", format.c_str());
+  std::printf("dims         %lld x %lld x %lld  (%llu voxels)\n", (long long)d.x, (long long)d.y,
+              (long long)d.z, (unsigned long long)v->voxelCount());
+  std::printf("type         %s\n", std::string(toString(v->type())).c_str());
+  std::printf("spacing      %.6g, %.6g, %.6g\n", v->spacing[0], v->spacing[1], v->spacing[2]);
+  std::printf("origin       %.6g, %.6g, %.6g  (world frame LPS)\n", v->origin[0], v->origin[1],
+              v->origin[2]);
+  std::printf("orientation  %s  (axes point towards these; lower case = oblique)\n",
+              orient.c_str());
+  for (int r = 0; r < 3; ++r) {
+    std::printf("  direction  [% .6f % .6f % .6f]\n", v->direction[r * 3], v->direction[r * 3 + 1],
+                v->direction[r * 3 + 2]);
+  }
+  std::printf("values       %.6g .. %.6g  (mean %.6g, std %.6g)\n", s.range.min, s.range.max,
+              s.mean, s.stddev);
+  std::printf("percentiles  1%%: %.6g  25%%: %.6g  50%%: %.6g  75%%: %.6g  99%%: %.6g\n",
+              s.percentiles[0], s.percentiles[1], s.percentiles[2], s.percentiles[3],
+              s.percentiles[4]);
+  if (s.nonFinite > 0) {
+    std::printf("non-finite   %llu voxels\n", (unsigned long long)s.nonFinite);
+  }
+  std::printf("histogram    %d bins over the value range\n", int(s.histogram.size()));
+  uint64_t peak = 1;
+  for (uint64_t c : s.histogram)
+    peak = std::max(peak, c);
+  const double binWidth = (s.range.max - s.range.min) / double(s.histogram.size());
+  for (std::size_t i = 0; i < s.histogram.size(); ++i) {
+    const int bar = int(std::lround(40.0 * double(s.histogram[i]) / double(peak)));
+    std::printf("  %12.6g  %-40s %5.1f%%\n", s.range.min + binWidth * double(i),
+                std::string(std::size_t(bar), '#').c_str(),
+                100.0 * double(s.histogram[i]) / double(v->voxelCount()));
+  }
+  std::printf("memory       %s of voxels\n", bytesText(v->byteSize()).c_str());
+  std::printf("empty        %.1f%% of voxels <= %.6g%s\n", 100.0 * s.fractionBelow, s.threshold,
+              std::isnan(a.threshold) ? " (min + 1% of the range)" : "");
+  std::printf("load time    %.1f ms\n", loadMs);
+  return 0;
+}
+
+void addInfoCommand(CLI::App& app, CommandAction& action) {
+  auto args = std::make_shared<InfoArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "info", "Describe a volume: dims, type, spacing, orientation, values, emptiness");
+  addVolumeSourceOptions(*cmd, args->source);
+  cmd->add_option("--threshold", args->threshold,
+                  "Emptiness threshold in stored units (default: min + 1% of the range)");
+  cmd->add_option("--bins", args->bins, "Histogram bins")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print JSON instead of text");
+  cmd->add_flag("--formats", args->formats, "List the supported formats and exit");
+  cmd->callback([&action, args] { action = [args] { return runInfo(*args); }; });
+}
+
+const CommandRegistration kRegisterInfo(20, addInfoCommand);
+
+}  // namespace
+
+}  // namespace volcast::cli

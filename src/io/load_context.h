@@ -1,0 +1,31 @@
+// What every reader gets besides its bytes: the options, where notes go, how to find files
+// next to the input (detached data), and the allocation ceiling.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "io/progress.h"
+#include "volcast/io.h"
+
+namespace volcast::io {
+
+struct LoadContext {
+  explicit LoadContext(const LoadOptions& o, std::string file = "");
+
+  const LoadOptions& options;
+  std::string path;                // the file or folder being read (for messages)
+  std::filesystem::path baseDir;   // detached files are resolved against it
+  bool allowExternalFiles = true;  // false when reading from memory (fuzzing)
+  uint64_t maxBytes;               // ceiling for the voxels
+
+  void note(const std::string& text) const;
+  Progress progress(uint64_t total) const;
+  // A detached file named in a header, relative to baseDir unless absolute. Throws when
+  // external files are not allowed.
+  std::string resolve(const std::string& name, const std::string& field) const;
+};
+
+}  // namespace volcast::io

@@ -1,0 +1,314 @@
+// MetaImage (ITK/VTK): .mhd with a detached data file (or a LIST / pattern of slice files) and
+// .mha with the data after the header; raw or zlib-compressed. CompressedDataSize is not trusted
+// (frogtissue.mhd states fewer bytes than its stream has): streams are inflated to their end.
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <vector>
+
+#include "io/readers.h"
+#include "io/streams.h"
+#include "io/text_fields.h"
+#include "io/volume_builder.h"
+#include "volcast/error.h"
+
+namespace volcast::io {
+
+namespace {
+
+std::optional<StoredType> metaType(std::string_view t) {
+  const std::string s = toLower(trim(t));
+  if (s == "met_char") return StoredType::I8;
+  if (s == "met_uchar") return StoredType::U8;
+  if (s == "met_short") return StoredType::I16;
+  if (s == "met_ushort") return StoredType::U16;
+  if (s == "met_int" || s == "met_long") return StoredType::I32;
+  if (s == "met_uint" || s == "met_ulong") return StoredType::U32;
+  if (s == "met_long_long") return StoredType::I64;
+  if (s == "met_ulong_long") return StoredType::U64;
+  if (s == "met_float") return StoredType::F32;
+  if (s == "met_double") return StoredType::F64;
+  return std::nullopt;
+}
+
+bool metaBool(const std::string& file, const std::string& key, std::string_view v) {
+  const std::string s = toLower(trim(v));
+  if (s == "true" || s == "1" || s == "yes") return true;
+  if (s == "false" || s == "0" || s == "no") return false;
+  throwBadInput(file, key, "True or False", quote(v));
+}
+
+struct MetaHeader {
+  std::map<std::string, std::string> fields;  // lower-case keys
+  std::string dataFile;
+  std::vector<std::string> listFiles;
+  std::size_t dataOffset = 0;  // .mha: first byte after the ElementDataFile line
+};
+
+MetaHeader parseMetaHeader(std::string_view text, const std::string& file) {
+  MetaHeader h;
+  LineReader lines(text);
+  std::string_view line;
+  bool list = false;
+  while (lines.next(line)) {
+    if (list) {
+      const auto t = trim(line);
+      if (!t.empty()) h.listFiles.emplace_back(t);
+      continue;
+    }
+    if (trim(line).empty()) continue;
+    const std::size_t eq = line.find('=');
+    if (eq == std::string_view::npos) {
+      throwBadInput(file, "header line", "'Key = Value'", quote(line));
+    }
+    const std::string key = toLower(trim(line.substr(0, eq)));
+    const std::string value(trim(line.substr(eq + 1)));
+    if (key.empty()) throwBadInput(file, "header line", "'Key = Value'", quote(line));
+    h.fields[key] = value;
+    if (key == "elementdatafile") {  // always the last field; data may follow directly
+      h.dataFile = value;
+      h.dataOffset = lines.offset();
+      const auto words = splitWords(value);
+      if (!words.empty() && toLower(words[0]) == "list") {
+        list = true;
+        continue;
+      }
+      break;
+    }
+    if (h.fields.size() > 200) throwBadInput(file, "header", "at most 200 fields", "more");
+  }
+  if (h.dataFile.empty()) {
+    throwBadInput(file, "ElementDataFile", "a data file name or LOCAL (the last field)", "none");
+  }
+  return h;
+}
+
+std::string formatPattern(const std::string& file, const std::string& pattern, int64_t n) {
+  char buf[4096];
+  // Only one integer conversion is allowed in the pattern (checked by the caller).
+  const int len = std::snprintf(buf, sizeof buf, pattern.c_str(), (int)n);
+  if (len < 0 || len >= int(sizeof buf)) {
+    throwBadInput(file, "ElementDataFile", "a usable file name pattern", quote(pattern));
+  }
+  return buf;
+}
+
+bool safeIntPattern(const std::string& p) {
+  int conversions = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p[i] != '%') continue;
+    if (i + 1 < p.size() && p[i + 1] == '%') {
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    while (j < p.size() && (std::isdigit((unsigned char)p[j]) || p[j] == '0' || p[j] == '-'))
+      ++j;
+    if (j >= p.size() || (p[j] != 'd' && p[j] != 'i') || j - i > 4) return false;
+    ++conversions;
+    i = j;
+  }
+  return conversions == 1;
+}
+
+}  // namespace
+
+Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
+  const auto bytes = f->bytes();
+  // The text header is short; never scan a whole binary .mha for lines.
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const MetaHeader h = parseMetaHeader(text, ctx.path);
+  const auto get = [&](const char* key) -> const std::string* {
+    const auto it = h.fields.find(key);
+    return it == h.fields.end() ? nullptr : &it->second;
+  };
+  if (const auto* ot = get("objecttype"); ot && toLower(*ot) != "image") {
+    throwBadInput(ctx.path, "ObjectType", "Image", quote(*ot));
+  }
+  const auto* ndimsText = get("ndims");
+  if (!ndimsText) throwBadInput(ctx.path, "NDims", "a field", "none");
+  const int64_t ndims = intField(ctx.path, "NDims", *ndimsText);
+  if (ndims < 1 || ndims > 4) throwBadInput(ctx.path, "NDims", "1 to 4", *ndimsText);
+  const auto* dimText = get("dimsize");
+  if (!dimText) throwBadInput(ctx.path, "DimSize", "a field", "none");
+  const auto dims = intsField(ctx.path, "DimSize", *dimText, std::size_t(ndims), 0);
+  checkDims(ctx.path, "DimSize", dims.data(), int(dims.size()));
+  if (ndims == 4 && dims[3] != 1) {
+    throwBadInput(ctx.path, "DimSize", "a 3D volume (4th size 1)", *dimText);
+  }
+  const auto* typeText = get("elementtype");
+  if (!typeText) throwBadInput(ctx.path, "ElementType", "a field", "none");
+  const auto type = metaType(*typeText);
+  if (!type)
+    throwBadInput(ctx.path, "ElementType", "MET_UCHAR, MET_SHORT, MET_FLOAT, ...",
+                  quote(*typeText));
+  if (const auto* ch = get("elementnumberofchannels")) {
+    if (intField(ctx.path, "ElementNumberOfChannels", *ch) != 1) {
+      throwBadInput(ctx.path, "ElementNumberOfChannels", "1 (a scalar volume)", *ch);
+    }
+  }
+  const std::size_t nd3 = std::size_t(std::min<int64_t>(ndims, 3));
+  VolumeSpec spec;
+  spec.stored = *type;
+  spec.dimsField = "DimSize";
+  FileGeometry& g = spec.geometry;
+  int64_t d3[3] = {1, 1, 1};
+  for (std::size_t i = 0; i < nd3; ++i)
+    d3[i] = dims[i];
+  g.dims = {d3[0], d3[1], d3[2]};
+  const std::string* sp = get("elementspacing");
+  if (!sp) sp = get("elementsize");
+  if (sp) {
+    const auto s = doublesField(ctx.path, "ElementSpacing", *sp, std::size_t(ndims), 0);
+    for (std::size_t i = 0; i < nd3; ++i)
+      g.spacing[i] = s[i];
+  }
+  const std::string* off = get("offset");
+  if (!off) off = get("origin");
+  if (!off) off = get("position");
+  if (off) {
+    const auto o = doublesField(ctx.path, "Offset", *off, std::size_t(ndims), 0);
+    for (std::size_t i = 0; i < nd3; ++i)
+      g.origin[i] = o[i];
+  }
+  const std::string* tm = get("transformmatrix");
+  if (!tm) tm = get("rotation");
+  if (!tm) tm = get("orientation");
+  if (tm) {
+    const auto m = doublesField(ctx.path, "TransformMatrix", *tm, std::size_t(ndims * ndims), 0);
+    // ITK writes each index axis's direction as a consecutive group (column by column).
+    for (std::size_t a = 0; a < nd3; ++a)
+      for (std::size_t r = 0; r < nd3; ++r)
+        g.direction[r * 3 + a] = m[a * std::size_t(ndims) + r];
+  }
+  bool msb = false;
+  if (const auto* b = get("binarydatabyteordermsb"))
+    msb = metaBool(ctx.path, "BinaryDataByteOrderMSB", *b);
+  if (const auto* b = get("elementbyteordermsb"))
+    msb = metaBool(ctx.path, "ElementByteOrderMSB", *b);
+  spec.endian = msb ? Endian::Big : Endian::Little;
+  bool compressed = false, binary = true;
+  if (const auto* c = get("compresseddata")) compressed = metaBool(ctx.path, "CompressedData", *c);
+  if (const auto* b = get("binarydata")) binary = metaBool(ctx.path, "BinaryData", *b);
+  int64_t headerSize = 0;
+  if (const auto* hs = get("headersize")) {
+    headerSize = intField(ctx.path, "HeaderSize", *hs);
+    if (headerSize < -1) throwBadInput(ctx.path, "HeaderSize", "-1 or a count >= 0", *hs);
+  }
+
+  // The data: LOCAL (after the header), one file, a LIST, or a printf pattern of slice files.
+  struct Part {
+    std::shared_ptr<MappedFile> file;
+    std::size_t offset;
+    std::string name;
+  };
+  std::vector<Part> parts;
+  const auto words = splitWords(h.dataFile);
+  if (toLower(h.dataFile) == "local") {
+    parts.push_back({f, h.dataOffset, ctx.path});
+  } else {
+    std::vector<std::string> names;
+    if (!words.empty() && toLower(words[0]) == "list") {
+      names = h.listFiles;
+    } else if (words.size() >= 3 && h.dataFile.find('%') != std::string::npos) {
+      const std::string pattern(words[0]);
+      if (!safeIntPattern(pattern)) {
+        throwBadInput(ctx.path, "ElementDataFile", "a pattern with one %d", quote(pattern));
+      }
+      const int64_t lo = intField(ctx.path, "ElementDataFile min", words[1]);
+      const int64_t hi = intField(ctx.path, "ElementDataFile max", words[2]);
+      const int64_t step =
+          words.size() > 3 ? intField(ctx.path, "ElementDataFile step", words[3]) : 1;
+      if (step <= 0 || hi < lo || (hi - lo) / step > 1000000) {
+        throwBadInput(ctx.path, "ElementDataFile", "min max step naming 1 to 10^6 files",
+                      quote(h.dataFile));
+      }
+      for (int64_t n = lo; n <= hi; n += step)
+        names.push_back(formatPattern(ctx.path, pattern, n));
+    } else {
+      names.push_back(h.dataFile);
+    }
+    if (names.empty()) throwBadInput(ctx.path, "ElementDataFile", "file names", "an empty LIST");
+    for (const auto& n : names) {
+      const std::string p = ctx.resolve(n, "ElementDataFile");
+      try {
+        parts.push_back({MappedFile::open(p), 0, p});
+      } catch (const Error& e) {
+        throwBadInput(ctx.path, "ElementDataFile", "a readable data file", e.what());
+      }
+    }
+  }
+  const uint64_t count = uint64_t(g.dims.count());
+  if (count % parts.size() != 0) {
+    throwBadInput(ctx.path, "ElementDataFile",
+                  "a number of files dividing the " + std::to_string(count) + " voxels",
+                  std::to_string(parts.size()));
+  }
+  const std::size_t vs = storedSize(spec.stored);
+  const uint64_t partBytes = count / parts.size() * vs;
+  long double available = 0;
+  for (auto& p : parts) {
+    const std::size_t size = p.file->size();
+    if (headerSize == -1 && !compressed) {
+      if (size < partBytes) {
+        throwBadInput(p.name, "data", std::to_string(partBytes) + " bytes of voxels",
+                      std::to_string(size) + " bytes");
+      }
+      p.offset = size - partBytes;
+    } else {
+      p.offset += std::size_t(std::max<int64_t>(headerSize, 0));
+    }
+    const uint64_t have = p.offset <= size ? size - p.offset : 0;
+    if (binary && !compressed && have < partBytes) {
+      throwBadInput(p.name, "data",
+                    std::to_string(partBytes) + " bytes of voxels (DimSize " + *dimText + ", " +
+                        *typeText + ")",
+                    std::to_string(have) + " bytes (truncated or a header lying about size)");
+    }
+    available += (long double)have;
+  }
+  spec.maxDecodedBytes = !binary      ? (available / 2 + 1) * vs
+                         : compressed ? available * kMaxDeflateRatio
+                                      : available;
+  spec.dataWhat = !binary ? "ASCII data" : compressed ? "zlib data" : "raw data";
+  if (parts.size() == 1 && binary && !compressed) {
+    if (auto v = tryWrapMapped(spec, parts[0].file, parts[0].offset, ctx)) return std::move(*v);
+  }
+  if (compressed) {
+    if (const auto* cs = get("compresseddatasize")) {
+      const auto stated = parseInt(*cs);
+      const std::size_t actual =
+          parts[0].file->size() - std::min(parts[0].file->size(), parts[0].offset);
+      if (parts.size() == 1 && stated && uint64_t(*stated) != actual) {
+        ctx.note("CompressedDataSize = " + *cs + " but the stream has " + std::to_string(actual) +
+                 " bytes; decompressing the whole stream (the size field is not trusted)");
+      }
+    }
+  }
+  VolumeBuilder b(spec, ctx);
+  uint64_t total = 0;
+  for (const auto& p : parts)
+    total += p.file->size();
+  Progress progress = ctx.progress(total);
+  uint64_t base = 0;
+  for (const auto& p : parts) {
+    p.file->adviseSequential();
+    const auto data = p.file->bytes().subspan(std::min(p.offset, p.file->size()));
+    if (!binary) {
+      AsciiNumbers numbers({reinterpret_cast<const char*>(data.data()), data.size()}, p.name,
+                           "ASCII data");
+      pumpAscii(numbers, b.writer(), partBytes / vs, p.name, "ASCII data", &progress);
+    } else if (compressed) {
+      InflateReader r(data, p.name, "zlib data");
+      pumpVoxels(r, b.writer(), partBytes, p.name, "zlib data", &progress, base);
+    } else {
+      SpanReader r(data);
+      pumpVoxels(r, b.writer(), partBytes, p.name, "data", &progress, base);
+    }
+    base += p.file->size();
+  }
+  return b.finish();
+}
+
+}  // namespace volcast::io

@@ -1,0 +1,279 @@
+// NIfTI-1 / NIfTI-2 (.nii, .nii.gz, .hdr/.img) through nifticlib: the header is checked field by
+// field here (clear messages), nifticlib turns it into a nifti_image (byte order, qform/sform
+// matrices), and the voxels stream from the (gzip'd) file into the volume with no extra copy.
+// scl_slope/scl_inter are applied; sform wins over qform; RAS becomes LPS.
+#include <nifti/nifti2_io.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "io/readers.h"
+#include "io/streams.h"
+#include "io/text_fields.h"
+#include "io/volume_builder.h"
+#include "volcast/error.h"
+
+namespace volcast::io {
+
+namespace {
+
+struct NimDeleter {
+  void operator()(nifti_image* n) const {
+    if (n) nifti_image_free(n);
+  }
+};
+using NimPtr = std::unique_ptr<nifti_image, NimDeleter>;
+
+std::optional<StoredType> niftiType(int dt) {
+  switch (dt) {
+    case DT_UINT8:
+      return StoredType::U8;
+    case DT_INT8:
+      return StoredType::I8;
+    case DT_INT16:
+      return StoredType::I16;
+    case DT_UINT16:
+      return StoredType::U16;
+    case DT_INT32:
+      return StoredType::I32;
+    case DT_UINT32:
+      return StoredType::U32;
+    case DT_INT64:
+      return StoredType::I64;
+    case DT_UINT64:
+      return StoredType::U64;
+    case DT_FLOAT32:
+      return StoredType::F32;
+    case DT_FLOAT64:
+      return StoredType::F64;
+    default:
+      return std::nullopt;
+  }
+}
+
+template <class T>
+T get(const unsigned char* h, std::size_t off, bool swap) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, h + off, sizeof(T));
+  if (swap) std::reverse(b, b + sizeof(T));
+  T v;
+  std::memcpy(&v, b, sizeof(T));
+  return v;
+}
+
+bool endsWithLower(const std::string& s, const char* suffix) {
+  const std::string l = toLower(s);
+  const std::size_t n = std::strlen(suffix);
+  return l.size() >= n && l.compare(l.size() - n, n, suffix) == 0;
+}
+
+// The checks nifticlib makes silently (or with stderr chatter), as messages naming the field.
+struct CheckedHeader {
+  int version;  // 1 or 2 (Analyze 7.5 counts as 1 without a magic)
+  bool swap;
+  int64_t dims[8];
+  StoredType stored;
+  int64_t voxOffset;
+};
+
+CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::string& file) {
+  CheckedHeader c{};
+  if (n < 348)
+    throwBadInput(file, "header", "a 348-byte NIfTI-1 or 540-byte NIfTI-2 header",
+                  std::to_string(n) + " bytes");
+  const int32_t size = get<int32_t>(h, 0, false);
+  const int32_t sizeSwapped = get<int32_t>(h, 0, true);
+  if (size == 348 || sizeSwapped == 348) {
+    c.version = 1;
+    c.swap = size != 348;
+  } else if (size == 540 || sizeSwapped == 540) {
+    c.version = 2;
+    c.swap = size != 540;
+    if (n < 540) throwBadInput(file, "header", "540 bytes (NIfTI-2)", std::to_string(n));
+  } else {
+    throwBadInput(file, "sizeof_hdr", "348 (NIfTI-1) or 540 (NIfTI-2)", std::to_string(size));
+  }
+  int dt;
+  if (c.version == 1) {
+    for (int i = 0; i < 8; ++i)
+      c.dims[i] = get<int16_t>(h, 40 + 2 * i, c.swap);
+    dt = get<int16_t>(h, 70, c.swap);
+    const float off = get<float>(h, 108, c.swap);
+    if (!std::isfinite(off) || off < 0 || off > 1e12f) {
+      throwBadInput(file, "vox_offset", "a byte offset >= 0", std::to_string(off));
+    }
+    c.voxOffset = int64_t(off);
+  } else {
+    for (int i = 0; i < 8; ++i)
+      c.dims[i] = get<int64_t>(h, 16 + 8 * i, c.swap);
+    dt = get<int16_t>(h, 12, c.swap);
+    c.voxOffset = get<int64_t>(h, 168, c.swap);
+    if (c.voxOffset < 0)
+      throwBadInput(file, "vox_offset", "a byte offset >= 0", std::to_string(c.voxOffset));
+  }
+  auto dimText = [&] {
+    std::string s;
+    for (int i = 0; i < 8; ++i) {
+      if (i) s += ' ';
+      s += std::to_string(c.dims[i]);
+    }
+    return s;
+  };
+  if (c.dims[0] < 1 || c.dims[0] > 7) throwBadInput(file, "dim[0]", "1 to 7", dimText());
+  for (int i = 1; i <= c.dims[0]; ++i) {
+    if (c.dims[i] <= 0) throwBadInput(file, "dim", "positive sizes dim[1..dim[0]]", dimText());
+    if (c.dims[i] >= (int64_t(1) << 31)) throwBadInput(file, "dim", "sizes below 2^31", dimText());
+  }
+  const auto t = niftiType(dt);
+  if (!t) {
+    throwBadInput(file, "datatype", "a scalar type (uint8, int16, float32, ...)",
+                  std::to_string(dt) + (dt == DT_RGB24 || dt == DT_RGBA32 ? " (RGB)" : "") +
+                      (dt == DT_COMPLEX64 || dt == DT_COMPLEX128 ? " (complex)" : ""));
+  }
+  c.stored = *t;
+  return c;
+}
+
+}  // namespace
+
+Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
+  const std::string& file = ctx.path;
+  const auto bytes = f->bytes();
+  const bool gz = bytes.size() >= 2 && bytes[0] == std::byte{0x1f} && bytes[1] == std::byte{0x8b};
+  unsigned char h[540]{};
+  std::size_t got;
+  std::unique_ptr<ByteReader> reader;
+  if (gz) {
+    reader = std::make_unique<InflateReader>(bytes, file, "gzip data");
+  } else {
+    reader = std::make_unique<SpanReader>(bytes);
+  }
+  got = reader->read(reinterpret_cast<std::byte*>(h), 348);
+  const CheckedHeader c = checkHeader(h, got, file);
+  if (c.version == 2) got += reader->read(reinterpret_cast<std::byte*>(h) + 348, 540 - 348);
+  const CheckedHeader c2 = checkHeader(h, got, file);
+
+  nifti_set_debug_level(0);  // our own messages instead of nifticlib's stderr
+  NimPtr nim;
+  if (c2.version == 1) {
+    nifti_1_header n1;
+    std::memcpy(&n1, h, sizeof n1);
+    nim.reset(nifti_convert_n1hdr2nim(n1, nullptr));
+  } else {
+    nifti_2_header n2;
+    std::memcpy(&n2, h, sizeof n2);
+    nim.reset(nifti_convert_n2hdr2nim(n2, nullptr));
+  }
+  if (!nim) throwBadInput(file, "header", "a header nifticlib accepts", "one it rejects");
+
+  VolumeSpec spec;
+  spec.stored = c2.stored;
+  spec.dimsField = "dim";
+  spec.endian = c2.swap ? Endian::Big : Endian::Little;  // relative to this little-endian host
+  FileGeometry& g = spec.geometry;
+  g.dims = {nim->nx, c2.dims[0] >= 2 ? nim->ny : 1, c2.dims[0] >= 3 ? nim->nz : 1};
+  int64_t extra = 1;
+  for (int i = 4; i <= c2.dims[0]; ++i)
+    extra *= c2.dims[i];
+  if (extra > 1) ctx.note(std::to_string(extra) + " volumes (dim[4..]): the first one is read");
+  const nifti_dmat44* m = nim->sform_code > 0   ? &nim->sto_xyz
+                          : nim->qform_code > 0 ? &nim->qto_xyz
+                                                : nullptr;
+  if (m) {
+    Mat3 ras{};
+    std::array<double, 3> origin{};
+    for (int r = 0; r < 3; ++r) {
+      for (int a = 0; a < 3; ++a)
+        ras[r * 3 + a] = m->m[r][a];
+      origin[r] = m->m[r][3];
+    }
+    for (int a = 0; a < 3; ++a) {
+      const double len =
+          std::sqrt(ras[a] * ras[a] + ras[3 + a] * ras[3 + a] + ras[6 + a] * ras[6 + a]);
+      if (!(len > 0) || !std::isfinite(len)) {
+        throwBadInput(file, nim->sform_code > 0 ? "srow" : "quatern/pixdim",
+                      "a non-degenerate voxel-to-world matrix",
+                      "axis " + std::to_string(a) + " of length " + std::to_string(len));
+      }
+      g.spacing[a] = len;
+      for (int r = 0; r < 3; ++r)
+        ras[r * 3 + a] /= len;
+    }
+    g.direction = flipXY(ras);
+    g.origin = flipXY(origin);
+  } else {
+    for (int a = 0; a < 3; ++a) {
+      const double p = nim->pixdim[a + 1];
+      g.spacing[a] = std::isfinite(p) && p > 0 ? p : 1.0;
+    }
+    ctx.note("no qform or sform (Analyze-style): axes taken as they are, spacing from pixdim");
+  }
+  if (std::isfinite(nim->scl_slope) && nim->scl_slope != 0 && std::isfinite(nim->scl_inter)) {
+    spec.scaling = {nim->scl_slope, nim->scl_inter};
+  }
+
+  // Where the voxels are: this file after vox_offset, or the .img next to a .hdr.
+  std::shared_ptr<MappedFile> dataFile = f;
+  std::unique_ptr<ByteReader> dataReader;
+  bool dataGz = gz;
+  const bool pair =
+      ctx.allowExternalFiles && (endsWithLower(file, ".hdr") || endsWithLower(file, ".hdr.gz"));
+  uint64_t skip = uint64_t(c2.voxOffset);
+  if (pair) {
+    std::string img = file.substr(0, file.size() - (endsWithLower(file, ".gz") ? 7 : 4));
+    std::string chosen;
+    for (const char* ext : {".img", ".img.gz", ".IMG"}) {
+      if (std::filesystem::exists(img + ext)) {
+        chosen = img + ext;
+        break;
+      }
+    }
+    if (chosen.empty())
+      throwBadInput(file, "image file", "a " + img + ".img next to the header", "none");
+    dataFile = MappedFile::open(chosen);
+    const auto db = dataFile->bytes();
+    dataGz = db.size() >= 2 && db[0] == std::byte{0x1f} && db[1] == std::byte{0x8b};
+  } else if (c2.voxOffset < (c2.version == 1 ? 348 : 540)) {
+    throwBadInput(file, "vox_offset", "at least the header size in a single-file NIfTI",
+                  std::to_string(c2.voxOffset));
+  }
+  const auto db = dataFile->bytes();
+  const std::size_t vs = storedSize(spec.stored);
+  const uint64_t need = uint64_t(g.dims.count()) * vs;
+  if (!dataGz) {
+    if (pair) skip = uint64_t(c2.voxOffset);
+    const uint64_t have = skip <= db.size() ? db.size() - skip : 0;
+    if (have < need) {
+      throwBadInput(dataFile->name(), "data",
+                    std::to_string(need) + " bytes of voxels (dim " + std::to_string(g.dims.x) +
+                        "x" + std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) + " " +
+                        std::string(storedName(spec.stored)) + ")",
+                    std::to_string(have) + " bytes (truncated or a header lying about size)");
+    }
+    spec.maxDecodedBytes = (long double)have;
+    spec.dataWhat = "raw data";
+    if (auto v = tryWrapMapped(spec, dataFile, skip, ctx)) return std::move(*v);
+    dataReader = std::make_unique<SpanReader>(db.subspan(std::size_t(skip)));
+    skip = 0;
+  } else {
+    spec.maxDecodedBytes = (long double)db.size() * kMaxDeflateRatio;
+    spec.dataWhat = "gzip data";
+    if (pair) {
+      dataReader = std::make_unique<InflateReader>(db, dataFile->name(), "gzip data");
+    } else {
+      dataReader = std::move(reader);  // already past the header
+      skip -= got;
+    }
+  }
+  VolumeBuilder b(spec, ctx);
+  dataFile->adviseSequential();
+  dataReader->skip(skip, dataFile->name(), "vox_offset");
+  Progress progress = ctx.progress(db.size());
+  pumpVoxels(*dataReader, b.writer(), need, dataFile->name(), dataGz ? "gzip data" : "data",
+             &progress);
+  return b.finish();
+}
+
+}  // namespace volcast::io

@@ -1,0 +1,125 @@
+// OpenVDB .vdb through libopenvdb: a scalar grid (float, double or int32; the named one or the
+// first), densified over its active voxels' bounding box straight into the volume (inactive
+// voxels take the grid's background). Geometry from the grid's linear transform.
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Dense.h>
+
+#include <cmath>
+#include <mutex>
+
+#include "io/readers.h"
+#include "io/volume_builder.h"
+#include "volcast/error.h"
+
+namespace volcast::io {
+
+namespace {
+
+// Densifies grid over bbox into an x-fastest float buffer (OpenVDB's LayoutXYZ).
+template <class GridT>
+void densify(const GridT& grid, const openvdb::CoordBBox& bbox, float* out) {
+  openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(bbox, out);
+  openvdb::tools::copyToDense(grid, dense);
+}
+
+}  // namespace
+
+Volume readVdb(const std::string& path, const LoadContext& ctx) {
+  static std::once_flag init;
+  std::call_once(init, [] { openvdb::initialize(); });
+  openvdb::io::File file(path);
+  try {
+    file.open(false);  // no delayed loading: the file is read once
+  } catch (const openvdb::Exception& e) {
+    throwBadInput(path, "VDB header", "a readable OpenVDB file", e.what());
+  }
+  openvdb::GridBase::Ptr base;
+  std::string names;
+  for (auto it = file.beginName(); it != file.endName(); ++it) {
+    const std::string n = it.gridName();
+    if (!names.empty()) names += ", ";
+    names += n;
+    if (!ctx.options.gridName.empty()) {
+      if (n == ctx.options.gridName) base = file.readGrid(n);
+      continue;
+    }
+    if (!base) {
+      auto g = file.readGrid(n);
+      if (g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>() ||
+          g->isType<openvdb::Int32Grid>()) {
+        base = g;
+      }
+    }
+  }
+  file.close();
+  if (!base) {
+    throwBadInput(path, "grid",
+                  ctx.options.gridName.empty() ? "a scalar float, double or int32 grid"
+                                               : "a grid named '" + ctx.options.gridName + "'",
+                  names.empty() ? "no grids" : "grids " + names);
+  }
+  if (!base->isType<openvdb::FloatGrid>() && !base->isType<openvdb::DoubleGrid>() &&
+      !base->isType<openvdb::Int32Grid>()) {
+    throwBadInput(path, "grid " + base->getName(), "a scalar float, double or int32 grid",
+                  "type " + base->valueType());
+  }
+  const openvdb::CoordBBox bbox = base->evalActiveVoxelBoundingBox();
+  if (bbox.empty()) throwBadInput(path, "grid " + base->getName(), "active voxels", "none");
+  const openvdb::Coord dim = bbox.dim();
+  const long double dense = (long double)dim.x() * dim.y() * dim.z();
+  const long double active = (long double)base->activeVoxelCount();
+  if (dense > active * 4096 + 1e6) {  // two far-apart voxels would densify to a huge box
+    throwBadInput(
+        path, "active bounding box",
+        "at most 4096x the active voxels (" + std::to_string((long long)active) + ")",
+        std::to_string(dim.x()) + "x" + std::to_string(dim.y()) + "x" + std::to_string(dim.z()));
+  }
+  const openvdb::math::Transform& xf = base->transform();
+  if (!xf.isLinear()) {
+    throwBadInput(path, "transform", "a linear (affine) transform", xf.mapType());
+  }
+  VolumeSpec spec;
+  spec.stored = StoredType::F32;
+  spec.dimsField = "active bounding box";
+  FileGeometry& g = spec.geometry;
+  g.dims = {dim.x(), dim.y(), dim.z()};
+  const openvdb::Vec3d o = xf.indexToWorld(bbox.min());
+  g.origin = {o.x(), o.y(), o.z()};
+  for (int a = 0; a < 3; ++a) {
+    openvdb::Coord step = bbox.min();
+    step[a] += 1;
+    const openvdb::Vec3d v = xf.indexToWorld(step) - o;
+    g.spacing[a] = v.length();
+    for (int r = 0; r < 3; ++r)
+      g.direction[r * 3 + a] = g.spacing[a] > 0 ? v[r] / g.spacing[a] : (r == a ? 1 : 0);
+  }
+  spec.maxDecodedBytes = dense * 4;  // bounded above by the active-voxel check
+  if (!base->isType<openvdb::FloatGrid>()) {
+    ctx.note("grid " + base->getName() + " (" + base->valueType() + ") converted to f32");
+  }
+  const Placement p = placeAxisAligned(g, path);
+  VolumeBuilder b(spec, ctx);
+  auto run = [&](float* out) {
+    if (auto fg = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) {
+      densify(*fg, bbox, out);
+    } else if (auto dg = openvdb::gridPtrCast<openvdb::DoubleGrid>(base)) {
+      densify(*dg, bbox, out);
+    } else if (auto ig = openvdb::gridPtrCast<openvdb::Int32Grid>(base)) {
+      densify(*ig, bbox, out);
+    }
+  };
+  if (p.map.identity()) {
+    // Straight into the volume's voxels: the writer only has to count them.
+    float* out = reinterpret_cast<float*>(b.writer().directTarget());
+    if (!out) throw Error(ErrorKind::Runtime, path + ": VDB densify: no direct target");
+    run(out);
+    b.writer().markAllWritten();
+  } else {
+    std::vector<float> tmp(static_cast<std::size_t>(dense));
+    run(tmp.data());
+    b.writer().push(std::as_bytes(std::span<const float>(tmp)));
+  }
+  return b.finish();
+}
+
+}  // namespace volcast::io

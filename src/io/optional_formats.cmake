@@ -1,0 +1,97 @@
+# Optional volume formats and image outputs: each is built when its Debian library is found and
+# switches off cleanly (with a configure message) when it is not. Included by src/CMakeLists.txt
+# after volcast_io is defined. Libraries are found by header + library name, not by their CMake
+# packages: Debian's NIFTI and GDCM package files reference files the -dev packages do not ship.
+
+# JSON (raw sidecars, vtk.js index.json) is a required dependency of the project anyway.
+target_link_libraries(volcast_io PRIVATE nlohmann_json::nlohmann_json)
+
+set(_io_optional ${CMAKE_CURRENT_SOURCE_DIR}/io/optional)
+set(VOLCAST_IO_FORMATS_ON "")
+set(VOLCAST_IO_FORMATS_OFF "")
+
+# Imported interface targets: their include directories count as system headers, so warnings in
+# third-party headers never break -Werror builds.
+function(_volcast_io_imported name incdir)
+  add_library(${name} INTERFACE IMPORTED)
+  set_target_properties(${name} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${incdir}"
+                                           INTERFACE_LINK_LIBRARIES "${ARGN}")
+endfunction()
+
+# NIfTI-1/2 through nifticlib (libnifti2-dev).
+find_path(VOLCAST_NIFTI_INCLUDE nifti2_io.h PATH_SUFFIXES nifti)
+find_library(VOLCAST_NIFTI2_LIB nifti2)
+find_library(VOLCAST_ZNZ_LIB znz)
+if(VOLCAST_NIFTI_INCLUDE AND VOLCAST_NIFTI2_LIB AND VOLCAST_ZNZ_LIB)
+  _volcast_io_imported(volcast_nifti "${VOLCAST_NIFTI_INCLUDE}/..;${VOLCAST_NIFTI_INCLUDE}" ${VOLCAST_NIFTI2_LIB}
+                       ${VOLCAST_ZNZ_LIB} ZLIB::ZLIB)
+  target_sources(volcast_io PRIVATE ${_io_optional}/nifti.cpp)
+  target_link_libraries(volcast_io PRIVATE volcast_nifti)
+  target_compile_definitions(volcast_io PRIVATE VOLCAST_WITH_NIFTI=1)
+  list(APPEND VOLCAST_IO_FORMATS_ON "NIfTI (nifticlib)")
+else()
+  list(APPEND VOLCAST_IO_FORMATS_OFF "NIfTI (install libnifti2-dev)")
+endif()
+
+# DICOM series through GDCM (libgdcm-dev), JPEG 2000 via its OpenJPEG codec.
+find_path(VOLCAST_GDCM_INCLUDE gdcmImageReader.h PATH_SUFFIXES gdcm-3.0 gdcm-3.1 gdcm-2.8)
+find_library(VOLCAST_GDCM_MSFF gdcmMSFF)
+find_library(VOLCAST_GDCM_DSED gdcmDSED)
+find_library(VOLCAST_GDCM_COMMON gdcmCommon)
+if(VOLCAST_GDCM_INCLUDE AND VOLCAST_GDCM_MSFF AND VOLCAST_GDCM_DSED AND VOLCAST_GDCM_COMMON)
+  _volcast_io_imported(volcast_gdcm "${VOLCAST_GDCM_INCLUDE}" ${VOLCAST_GDCM_MSFF}
+                       ${VOLCAST_GDCM_DSED} ${VOLCAST_GDCM_COMMON})
+  target_sources(volcast_io PRIVATE ${_io_optional}/dicom.cpp)
+  target_link_libraries(volcast_io PRIVATE volcast_gdcm)
+  target_compile_definitions(volcast_io PRIVATE VOLCAST_WITH_DICOM=1)
+  list(APPEND VOLCAST_IO_FORMATS_ON "DICOM (GDCM)")
+else()
+  list(APPEND VOLCAST_IO_FORMATS_OFF "DICOM (install libgdcm-dev)")
+endif()
+
+# Multi-page TIFF through libtiff (libtiff-dev).
+find_package(TIFF QUIET)
+if(TIFF_FOUND)
+  target_sources(volcast_io PRIVATE ${_io_optional}/tiff.cpp)
+  target_link_libraries(volcast_io PRIVATE TIFF::TIFF)
+  target_compile_definitions(volcast_io PRIVATE VOLCAST_WITH_TIFF=1)
+  list(APPEND VOLCAST_IO_FORMATS_ON "TIFF (libtiff)")
+else()
+  list(APPEND VOLCAST_IO_FORMATS_OFF "TIFF (install libtiff-dev)")
+endif()
+
+# OpenEXR output (libopenexr-dev) and OpenVDB input (libopenvdb-dev, which needs Imath and TBB).
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(VOLCAST_OPENEXR QUIET IMPORTED_TARGET OpenEXR)
+  pkg_check_modules(VOLCAST_IMATH QUIET IMPORTED_TARGET Imath)
+endif()
+if(VOLCAST_OPENEXR_FOUND)
+  target_sources(volcast_io PRIVATE ${_io_optional}/exr.cpp)
+  target_link_libraries(volcast_io PRIVATE PkgConfig::VOLCAST_OPENEXR)
+  target_compile_definitions(volcast_io PRIVATE VOLCAST_WITH_EXR=1)
+  list(APPEND VOLCAST_IO_FORMATS_ON "OpenEXR output")
+else()
+  list(APPEND VOLCAST_IO_FORMATS_OFF "OpenEXR output (install libopenexr-dev)")
+endif()
+
+find_path(VOLCAST_OPENVDB_INCLUDE openvdb/openvdb.h)
+find_library(VOLCAST_OPENVDB_LIB openvdb)
+find_library(VOLCAST_TBB_LIB tbb)
+if(VOLCAST_OPENVDB_INCLUDE AND VOLCAST_OPENVDB_LIB AND VOLCAST_TBB_LIB AND VOLCAST_IMATH_FOUND)
+  _volcast_io_imported(volcast_openvdb "${VOLCAST_OPENVDB_INCLUDE}" ${VOLCAST_OPENVDB_LIB}
+                       ${VOLCAST_TBB_LIB} PkgConfig::VOLCAST_IMATH)
+  target_sources(volcast_io PRIVATE ${_io_optional}/vdb.cpp)
+  target_link_libraries(volcast_io PRIVATE volcast_openvdb)
+  target_compile_definitions(volcast_io PRIVATE VOLCAST_WITH_VDB=1)
+  list(APPEND VOLCAST_IO_FORMATS_ON "OpenVDB (libopenvdb)")
+else()
+  list(APPEND VOLCAST_IO_FORMATS_OFF "OpenVDB (install libopenvdb-dev)")
+endif()
+
+string(REPLACE ";" ", " _on "${VOLCAST_IO_FORMATS_ON}")
+string(REPLACE ";" ", " _off "${VOLCAST_IO_FORMATS_OFF}")
+message(STATUS "volcast: optional I/O on: ${_on}")
+if(VOLCAST_IO_FORMATS_OFF)
+  message(STATUS "volcast: optional I/O off: ${_off}")
+endif()

@@ -1,0 +1,41 @@
+// The format readers behind loadVolume (one file each) and the in-memory entry for fuzzing.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+
+#include "io/load_context.h"
+#include "io/mapped_file.h"
+#include "volcast/volume.h"
+
+namespace volcast::io {
+
+Volume readNrrd(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
+Volume readMetaImage(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
+Volume readVtkLegacy(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
+Volume readVti(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
+Volume readSlc(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
+Volume readMgh(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
+// index.json of a vtk.js HttpDataSetReader folder (ctx.baseDir is the folder).
+Volume readVtkJs(const std::shared_ptr<MappedFile>& indexJson, const LoadContext& ctx);
+// Raw without flags: a FILE.json sidecar or dims and type in the file name.
+Volume readRawDescribed(const std::string& path, const LoadContext& ctx);
+// Raw with explicit parameters (flags).
+Volume readRawWith(const std::shared_ptr<MappedFile>& file, const RawParams& p,
+                   const LoadContext& ctx);
+
+// Optional libraries (available when their VOLCAST_WITH_* is defined).
+Volume readNifti(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
+// A folder, one file of a series (its folder's series is read), or a .zip of DICOM files.
+Volume readDicom(const std::string& path, const LoadContext& ctx);
+Volume readDicomZip(const std::shared_ptr<MappedFile>& zip, const LoadContext& ctx);
+Volume readTiff(const std::string& path, const LoadContext& ctx);
+Volume readVdb(const std::string& path, const LoadContext& ctx);
+
+// Reads a format from memory: detached files are refused, no progress bar. For fuzzing and
+// for tests of malformed input.
+Volume readFromMemory(const std::string& format, std::span<const std::byte> bytes,
+                      const LoadOptions& options, const std::string& name = "<memory>");
+
+}  // namespace volcast::io
