@@ -224,10 +224,10 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& file) {
       if (words.empty()) throwBadInput(file, key, "a file name", "nothing");
       if (words[0] == "LIST") {
         inList = true;
-      } else if (words.size() >= 4 && value.find('%') != std::string_view::npos) {
+      } else if (words.size() >= 3 && value.find('%') != std::string_view::npos) {
         const int64_t lo = intField(file, key + " min", words[1]);
         const int64_t hi = intField(file, key + " max", words[2]);
-        const int64_t step = intField(file, key + " step", words[3]);
+        const int64_t step = words.size() > 3 ? intField(file, key + " step", words[3]) : 1;
         if (step == 0 || (hi - lo) / step < 0 || (hi - lo) / step > 1000000) {
           throwBadInput(file, key, "min max step naming 1 to 10^6 files", quote(value));
         }

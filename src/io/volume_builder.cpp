@@ -24,6 +24,13 @@ void checkDims(const std::string& file, const std::string& field, const int64_t*
       throwBadInput(file, field, "sizes below 2^31", dimsText(dims, n));
     }
   }
+  // Products of the sizes (and x 8 bytes) must not overflow in any later arithmetic.
+  long double count = 1;
+  for (int i = 0; i < n; ++i)
+    count *= (long double)dims[i];
+  if (count > (long double)(int64_t(1) << 56)) {
+    throwBadInput(file, field, "at most 2^56 voxels", dimsText(dims, n));
+  }
 }
 
 VolumeBuilder::VolumeBuilder(const VolumeSpec& spec, const LoadContext& ctx)

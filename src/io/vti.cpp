@@ -59,7 +59,7 @@ void decodeBinary(ByteReader& r, const BinaryLayout& L, VoxelWriter& w, uint64_t
                   long double maxInputBytes, const std::string& file, Progress* progress) {
   if (!L.compressed) {
     const uint64_t n = readHeaderInt(r, L, file);
-    if (n < needBytes) {
+    if (n != needBytes) {
       throwBadInput(file, "DataArray size", std::to_string(needBytes) + " bytes (the extent)",
                     std::to_string(n) + " bytes");
     }
@@ -78,7 +78,7 @@ void decodeBinary(ByteReader& r, const BinaryLayout& L, VoxelWriter& w, uint64_t
   const long double total =
       blocks == 0 ? 0.0L
                   : (long double)(blocks - 1) * blockSize + (lastSize == 0 ? blockSize : lastSize);
-  if (total < (long double)needBytes) {
+  if (total != (long double)needBytes) {
     throwBadInput(file, "compression header", std::to_string(needBytes) + " bytes (the extent)",
                   std::to_string((unsigned long long)total) + " bytes in its blocks");
   }

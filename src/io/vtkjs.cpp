@@ -71,6 +71,7 @@ Volume readVtkJs(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
       }
       dims[a] = int64_t(ext[2 * a + 1] - ext[2 * a]) + 1;
     }
+    checkDims(file, "extent", dims, 3);
     const auto spacing = numbers<3>(j, "spacing", file, {1, 1, 1});
     const auto origin = numbers<3>(j, "origin", file, {0, 0, 0});
     const auto dir = numbers<9>(j, "direction", file, {1, 0, 0, 0, 1, 0, 0, 0, 1});

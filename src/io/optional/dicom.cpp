@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include "io/readers.h"
@@ -155,7 +156,18 @@ Volume readSeries(std::vector<SliceInfo> slices, const SeriesSource& source,
              std::to_string(best) + " slices, SeriesInstanceUID " + chosen + ")");
     std::erase_if(slices, [&](const SliceInfo& s) { return s.series != chosen; });
   }
-  const SliceInfo& ref = slices[0];
+  // The reference slice has the most common size and pixel format, so that a message names
+  // the odd one out.
+  std::map<std::tuple<unsigned, unsigned, unsigned, bool>, std::size_t> shapes;
+  for (const auto& s : slices)
+    ++shapes[{s.rows, s.cols, s.bitsAllocated, s.isSigned}];
+  std::size_t refIndex = 0, refCount = 0;
+  for (std::size_t i = 0; i < slices.size(); ++i) {
+    const std::size_t n =
+        shapes[{slices[i].rows, slices[i].cols, slices[i].bitsAllocated, slices[i].isSigned}];
+    if (n > refCount) refCount = n, refIndex = i;
+  }
+  const SliceInfo ref = slices[refIndex];
   if (ref.samples != 1) {
     throwBadInput(ref.source.label, "SamplesPerPixel", "1 (grey-scale)",
                   std::to_string(ref.samples));

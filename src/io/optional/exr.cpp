@@ -5,8 +5,10 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <half.h>
 
 #include <exception>
+#include <vector>
 
 #include "volcast/error.h"
 #include "volcast/io.h"
@@ -17,24 +19,32 @@ bool exrAvailable() noexcept {
   return true;
 }
 
-void writeExr(const std::string& path, const Image& image, bool half) {
+void writeExr(const std::string& path, const Image& image, bool useHalf) {
   if (image.width() < 1 || image.height() < 1) {
     throw Error(ErrorKind::Usage, path + ": cannot write an empty image");
   }
   const int w = image.width(), h = image.height();
   try {
     Imf::Header header(w, h);
-    const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
+    const Imf::PixelType type = useHalf ? Imf::HALF : Imf::FLOAT;
     for (const char* c : {"R", "G", "B", "A"})
       header.channels().insert(c, Imf::Channel(type));
     Imf::FrameBuffer fb;
-    // Half channels are converted from our float data by the library (the slice type says
-    // what is in memory).
+    // The frame buffer must hold the file's channel type: half output goes through a copy.
+    std::vector<::half> halves;
     char* base = reinterpret_cast<char*>(const_cast<float*>(image.data()));
-    const std::size_t xs = 4 * sizeof(float), ys = xs * std::size_t(w);
+    std::size_t elem = sizeof(float);
+    if (useHalf) {
+      halves.resize(image.floatCount());
+      for (std::size_t i = 0; i < halves.size(); ++i)
+        halves[i] = ::half(image.data()[i]);
+      base = reinterpret_cast<char*>(halves.data());
+      elem = sizeof(::half);
+    }
+    const std::size_t xs = 4 * elem, ys = xs * std::size_t(w);
     const char* names[4] = {"R", "G", "B", "A"};
     for (int c = 0; c < 4; ++c)
-      fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+      fb.insert(names[c], Imf::Slice(type, base + std::size_t(c) * elem, xs, ys));
     Imf::OutputFile out(path.c_str(), header);
     out.setFrameBuffer(fb);
     out.writePixels(h);

@@ -133,6 +133,7 @@ CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::stri
                       (dt == DT_COMPLEX64 || dt == DT_COMPLEX128 ? " (complex)" : ""));
   }
   c.stored = *t;
+  checkDims(file, "dim", c.dims + 1, int(c.dims[0]));
   return c;
 }
 
@@ -151,8 +152,13 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     reader = std::make_unique<SpanReader>(bytes);
   }
   got = reader->read(reinterpret_cast<std::byte*>(h), 348);
-  const CheckedHeader c = checkHeader(h, got, file);
-  if (c.version == 2) got += reader->read(reinterpret_cast<std::byte*>(h) + 348, 540 - 348);
+  if (got == 348) {
+    int32_t size;
+    std::memcpy(&size, h, 4);
+    if (size == 540 || int32_t(__builtin_bswap32(uint32_t(size))) == 540) {
+      got += reader->read(reinterpret_cast<std::byte*>(h) + 348, 540 - 348);  // NIfTI-2
+    }
+  }
   const CheckedHeader c2 = checkHeader(h, got, file);
 
   nifti_set_debug_level(0);  // our own messages instead of nifticlib's stderr

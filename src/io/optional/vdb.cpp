@@ -1,10 +1,12 @@
 // OpenVDB .vdb through libopenvdb: a scalar grid (float, double or int32; the named one or the
 // first), densified over its active voxels' bounding box straight into the volume (inactive
 // voxels take the grid's background). Geometry from the grid's linear transform.
+#include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
 #include <cmath>
+#include <fstream>
 #include <mutex>
 
 #include "io/readers.h"
@@ -27,31 +29,30 @@ void densify(const GridT& grid, const openvdb::CoordBBox& bbox, float* out) {
 Volume readVdb(const std::string& path, const LoadContext& ctx) {
   static std::once_flag init;
   std::call_once(init, [] { openvdb::initialize(); });
-  openvdb::io::File file(path);
+  // io::Stream over our own ifstream: a truncated file leaves the stream failed, which
+  // io::File would not tell (it returns grids with missing voxel buffers).
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throwBadInput(path, "file", "a readable file", "cannot open");
+  openvdb::GridPtrVecPtr grids;
   try {
-    file.open(false);  // no delayed loading: the file is read once
+    openvdb::io::Stream stream(in, /*delayLoad=*/false);
+    grids = stream.getGrids();
   } catch (const openvdb::Exception& e) {
-    throwBadInput(path, "VDB header", "a readable OpenVDB file", e.what());
+    throwBadInput(path, "VDB data", "a readable OpenVDB file", e.what());
+  }
+  if (!in) {
+    throwBadInput(path, "VDB data", "complete grids", "the file ending early (truncated)");
   }
   openvdb::GridBase::Ptr base;
   std::string names;
-  for (auto it = file.beginName(); it != file.endName(); ++it) {
-    const std::string n = it.gridName();
+  for (const auto& g : *grids) {
+    const std::string n = g->getName();
     if (!names.empty()) names += ", ";
     names += n;
-    if (!ctx.options.gridName.empty()) {
-      if (n == ctx.options.gridName) base = file.readGrid(n);
-      continue;
-    }
-    if (!base) {
-      auto g = file.readGrid(n);
-      if (g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>() ||
-          g->isType<openvdb::Int32Grid>()) {
-        base = g;
-      }
-    }
+    const bool scalar = g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>() ||
+                        g->isType<openvdb::Int32Grid>();
+    if (ctx.options.gridName.empty() ? (!base && scalar) : n == ctx.options.gridName) base = g;
   }
-  file.close();
   if (!base) {
     throwBadInput(path, "grid",
                   ctx.options.gridName.empty() ? "a scalar float, double or int32 grid"
