@@ -107,7 +107,7 @@ Volume readMgh(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   if (!gz) {
     if (have < (long double)need) {
       throwBadInput(file, "data", std::to_string(need) + " bytes of voxels",
-                    std::to_string((unsigned long long)have) + " bytes (truncated)");
+                    countText(have) + " bytes (truncated)");
     }
     if (auto v = tryWrapMapped(spec, f, kHeaderBytes, ctx)) return std::move(*v);
   }

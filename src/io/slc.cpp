@@ -152,7 +152,7 @@ Volume readSlc(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
       got = decodeRle(in, slice);
     } else {
       got = std::min(sliceBytes, in.size());
-      std::memcpy(slice.data(), in.data(), got);
+      if (got > 0) std::memcpy(slice.data(), in.data(), got);
     }
     if (got < sliceBytes) {
       std::memset(slice.data() + got, 0, sliceBytes - got);

@@ -9,9 +9,15 @@
 
 namespace volcast::io {
 
+std::string countText(long double n) {
+  if (!(n >= 0)) return "?";
+  if (n >= 1.8e19L) return ">= 1.8e19";
+  return std::to_string((unsigned long long)n);
+}
+
 namespace {
 std::string bytesText(long double b) {
-  return std::to_string((unsigned long long)std::min<long double>(b, 1.8e19L)) + " bytes";
+  return countText(b) + " bytes";
 }
 }  // namespace
 
@@ -42,6 +48,7 @@ void ByteReader::skip(uint64_t n, const std::string& file, const std::string& fi
 
 std::size_t SpanReader::read(std::byte* dst, std::size_t n) {
   const std::size_t take = std::min(n, data_.size() - pos_);
+  if (take == 0) return 0;  // an empty span may have a null data()
   std::memcpy(dst, data_.data() + pos_, take);
   pos_ += take;
   return take;

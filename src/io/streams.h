@@ -19,6 +19,9 @@ namespace volcast::io {
 // Deflate cannot expand more than ~1032:1; bounds for what a compressed file can hold.
 constexpr double kMaxDeflateRatio = 1032.0;
 
+// A byte or voxel count for messages (clamped: header-derived products can exceed 2^64).
+std::string countText(long double n);
+
 // Refuses a header whose voxels could not fit in the bytes the file has (before allocating):
 // "file: field: expected at most N bytes of voxels (what), found dims needing M".
 void checkPlausibleSize(const std::string& file, const std::string& field, long double needBytes,

@@ -165,6 +165,7 @@ void VoxelWriter::advance(uint64_t n) noexcept {
 }
 
 std::size_t VoxelWriter::push(std::span<const std::byte> bytes) {
+  if (bytes.empty()) return 0;  // (and data() may be null)
   const std::size_t vs = storedSize(stored_);
   std::size_t used = 0;
   std::byte* dst = out_.mutableData();

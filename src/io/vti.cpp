@@ -80,7 +80,7 @@ void decodeBinary(ByteReader& r, const BinaryLayout& L, VoxelWriter& w, uint64_t
                   : (long double)(blocks - 1) * blockSize + (lastSize == 0 ? blockSize : lastSize);
   if (total != (long double)needBytes) {
     throwBadInput(file, "compression header", std::to_string(needBytes) + " bytes (the extent)",
-                  std::to_string((unsigned long long)total) + " bytes in its blocks");
+                  countText(total) + " bytes in its blocks");
   }
   std::vector<uint64_t> sizes(static_cast<std::size_t>(blocks));
   long double compressedTotal = 0;
@@ -90,9 +90,8 @@ void decodeBinary(ByteReader& r, const BinaryLayout& L, VoxelWriter& w, uint64_t
   }
   if (compressedTotal > maxInputBytes) {
     throwBadInput(file, "compression header",
-                  "block sizes within the " + std::to_string((unsigned long long)maxInputBytes) +
-                      " bytes of the data",
-                  std::to_string((unsigned long long)compressedTotal) + " bytes");
+                  "block sizes within the " + countText(maxInputBytes) + " bytes of the data",
+                  countText(compressedTotal) + " bytes");
   }
   std::vector<std::byte> block;
   uint64_t left = needBytes;

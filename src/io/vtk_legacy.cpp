@@ -66,7 +66,7 @@ class Cursor {
   }
   void skipBinary(long double bytes, const std::string& field) {
     if ((long double)(bytes_.size() - pos_) < bytes) {
-      throwBadInput(file_, field, std::to_string((unsigned long long)bytes) + " bytes",
+      throwBadInput(file_, field, countText(bytes) + " bytes",
                     std::to_string(bytes_.size() - pos_) + " (the file ends early)");
     }
     pos_ += std::size_t(bytes);
@@ -180,8 +180,7 @@ Volume readVtkLegacy(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
             throwBadInput(file, "SCALARS data",
                           std::to_string(expect * vs) + " bytes (" + std::to_string(expect) + " " +
                               std::string(storedName(*type)) + " values)",
-                          std::to_string((unsigned long long)have) +
-                              " bytes (truncated or a header lying about size)");
+                          countText(have) + " bytes (truncated or a header lying about size)");
           }
           if (binary) {
             if (auto v = tryWrapMapped(spec, f, c.pos(), ctx)) return std::move(*v);

@@ -95,6 +95,21 @@ CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::stri
   } else {
     throwBadInput(file, "sizeof_hdr", "348 (NIfTI-1) or 540 (NIfTI-2)", std::to_string(size));
   }
+  // The magic must agree with the header size: nifticlib trusts the magic's version digit and
+  // would treat a 348-byte header as a 540-byte one (a stack overflow found by fuzzing).
+  if (c.version == 1) {
+    const bool nifti1 =
+        std::memcmp(h + 344, "n+1\0", 4) == 0 || std::memcmp(h + 344, "ni1\0", 4) == 0;
+    const bool versioned = h[344] == 'n' && h[347] == 0 && (h[345] == 'i' || h[345] == '+') &&
+                           h[346] >= '1' && h[346] <= '9';
+    if (versioned && !nifti1) {
+      throwBadInput(file, "magic", "'n+1' or 'ni1' in a 348-byte header",
+                    quote(std::string_view(reinterpret_cast<const char*>(h + 344), 3)));
+    }
+  } else if (std::memcmp(h + 4, "n+2\0", 4) != 0 && std::memcmp(h + 4, "ni2\0", 4) != 0) {
+    throwBadInput(file, "magic", "'n+2' or 'ni2' in a 540-byte header",
+                  quote(std::string_view(reinterpret_cast<const char*>(h + 4), 3)));
+  }
   int dt;
   if (c.version == 1) {
     for (int i = 0; i < 8; ++i)
