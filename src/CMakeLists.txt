@@ -36,6 +36,7 @@ if(VOLCAST_HAVE_CUDA)
   set_target_properties(volcast_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF
                                                 POSITION_INDEPENDENT_CODE ON)
   target_compile_options(volcast_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cuda/cuda_target.cmake OPTIONAL)
 endif()
 
 # api: Renderer::create(Backend); the edge where backends meet the public types.

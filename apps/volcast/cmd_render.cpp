@@ -89,9 +89,12 @@ int runRender(const RenderArgs& a) {
   const Image image = renderer->render(camera, tf, o, &stats);
   writePng(a.output, image, a.bits);
   const std::string path = std::filesystem::absolute(a.output).string();
-  std::printf("wrote %s\n  image %dx%d, backend %s (%s, %d threads), render %.1f ms\n",
-              path.c_str(), o.width, o.height, stats.backend.c_str(), stats.device.c_str(),
-              stats.threads, stats.totalMs);
+  // Which backend ran and on what: CPU threads, or the GPU card.
+  const std::string where = stats.backend == "cpu"
+                                ? stats.device + ", " + std::to_string(stats.threads) + " threads"
+                                : stats.device;
+  std::printf("wrote %s\n  image %dx%d, backend %s (%s), render %.1f ms\n", path.c_str(), o.width,
+              o.height, stats.backend.c_str(), where.c_str(), stats.totalMs);
   if (a.stats) {
     std::printf(
         "  volume %s %lldx%lldx%lld %s; samples %llu (%.1f M/s); stage 1 %.2f ms, stage 2 %.2f "

@@ -1,0 +1,342 @@
+// bench_cuda_render: the CUDA renderer's stage 2 on the H100 — ms/frame (median of >= 50 kernel
+// timings after warm-up, CUDA events), samples/s, and the fraction of the card's 3D-texture fetch
+// ceiling (measured in the same run by texture_ceiling.cu) reached, over volume sizes, image sizes,
+// shading and step; plus the TF-path and tile-shape comparisons that choose the defaults.
+// Prints a table; --json PATH writes every number.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cuda/cuda_renderer.h"
+#include "model/frame_setup.h"
+#include "texture_ceiling.h"
+#include "volcast/camera.h"
+#include "volcast/transfer_function.h"
+#include "volcast_testing/procedural.h"
+
+namespace volcast::bench {
+namespace {
+
+struct Args {
+  std::vector<int> volumes{256, 512, 1024};
+  std::vector<int> images{512, 1024, 2048};
+  int frames = 50;
+  int warmup = 3;
+  std::string json;
+  bool ncu = false;    // one configuration, a few frames: for ncu
+  bool sweeps = true;  // TF-path and tile-shape comparisons
+  std::string command;
+};
+
+std::vector<int> parseInts(const char* s) {
+  std::vector<int> v;
+  for (const char* p = s; *p;) {
+    v.push_back(std::atoi(p));
+    while (*p && *p != ',')
+      ++p;
+    if (*p == ',') ++p;
+  }
+  return v;
+}
+
+Args parseArgs(int argc, char** argv) {
+  Args a;
+  for (int i = 0; i < argc; ++i)
+    a.command += std::string(i ? " " : "") + argv[i];
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto next = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", k.c_str());
+        std::exit(1);
+      }
+      return argv[++i];
+    };
+    if (k == "--volumes") {
+      a.volumes = parseInts(next());
+    } else if (k == "--images") {
+      a.images = parseInts(next());
+    } else if (k == "--frames") {
+      a.frames = std::max(1, std::atoi(next()));
+    } else if (k == "--json") {
+      a.json = next();
+    } else if (k == "--ncu") {
+      a.ncu = true;
+    } else if (k == "--no-sweeps") {
+      a.sweeps = false;
+    } else {
+      std::fprintf(stderr,
+                   "usage: bench_cuda_render [--volumes 256,512,1024] [--images 512,1024,2048] "
+                   "[--frames 50] [--no-sweeps] [--ncu] [--json PATH]\n");
+      std::exit(1);
+    }
+  }
+  return a;
+}
+
+// 2x trilinear upsampling (the 1024^3 phantom from the 512^3 one: direct evaluation of the
+// ellipsoids at 1G voxels would take longer than all the rendering).
+Volume upsample2x(const Volume& src) {
+  const Dims s = src.dims();
+  Volume v = Volume::allocate({s.x * 2, s.y * 2, s.z * 2}, VoxelType::U8, "upsampled phantom");
+  const uint8_t* in = src.as<uint8_t>();
+  uint8_t* out = v.mutableAs<uint8_t>();
+  const Dims d = v.dims();
+#pragma omp parallel for schedule(static)
+  for (int64_t z = 0; z < d.z; ++z) {
+    for (int64_t y = 0; y < d.y; ++y) {
+      for (int64_t x = 0; x < d.x; ++x) {
+        const float p[3] = {(x + 0.5f) * 0.5f - 0.5f, (y + 0.5f) * 0.5f - 0.5f,
+                            (z + 0.5f) * 0.5f - 0.5f};
+        int64_t i0[3], i1[3];
+        float w[3];
+        const int64_t n[3] = {s.x, s.y, s.z};
+        for (int a = 0; a < 3; ++a) {
+          const float f = std::floor(p[a]);
+          w[a] = p[a] - f;
+          i0[a] = std::clamp<int64_t>(int64_t(f), 0, n[a] - 1);
+          i1[a] = std::clamp<int64_t>(int64_t(f) + 1, 0, n[a] - 1);
+        }
+        auto at = [&](int64_t xx, int64_t yy, int64_t zz) {
+          return float(in[(zz * s.y + yy) * s.x + xx]);
+        };
+        const float c00 = at(i0[0], i0[1], i0[2]) * (1 - w[0]) + at(i1[0], i0[1], i0[2]) * w[0];
+        const float c10 = at(i0[0], i1[1], i0[2]) * (1 - w[0]) + at(i1[0], i1[1], i0[2]) * w[0];
+        const float c01 = at(i0[0], i0[1], i1[2]) * (1 - w[0]) + at(i1[0], i0[1], i1[2]) * w[0];
+        const float c11 = at(i0[0], i1[1], i1[2]) * (1 - w[0]) + at(i1[0], i1[1], i1[2]) * w[0];
+        const float c0 = c00 * (1 - w[1]) + c10 * w[1], c1 = c01 * (1 - w[1]) + c11 * w[1];
+        out[(z * d.y + y) * d.x + x] = uint8_t(std::lround(c0 * (1 - w[2]) + c1 * w[2]));
+      }
+    }
+  }
+  return v;
+}
+
+struct Config {
+  std::string group;  // "main", "tf-path", "tiles"
+  int volume = 256;
+  int image = 512;
+  bool shaded = true;
+  float step = 0.5f;
+  cuda::TablePath table = cuda::TablePath::Shared;
+  int tileW = 32, tileH = 4, k = 4;
+};
+
+struct Result {
+  Config c;
+  double medianMs = 0, minMs = 0, p90Ms = 0;
+  uint64_t samples = 0, fetches = 0;
+  int blockThreads = 0, sharedBytes = 0;
+};
+
+const char* tableName(cuda::TablePath t) {
+  return t == cuda::TablePath::Shared ? "shared" : "texture";
+}
+
+Result measure(cuda::FrameRenderer& r, const Volume& vol, const Config& c, const Args& a) {
+  RenderOptions o;
+  o.width = o.height = c.image;
+  o.shading = c.shaded;
+  o.stepVoxels = c.step;
+  o.tileWidth = c.tileW;
+  o.tileHeight = c.tileH;
+  o.regionSize = c.k;
+  const TransferFunction tf = TransferFunction::preset("ct-soft-bone");
+  const Camera cam = Camera::orbit(vol, 30, 20);
+  const core::FrameParams f = makeFrameParams(vol, cam, tf, o);
+  const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
+  cuda::KernelOptions k;
+  k.table = c.table;
+  Result res;
+  res.c = c;
+  {  // one counting frame: every volume fetch, gradients included
+    cuda::KernelOptions kc = k;
+    kc.countFetches = true;
+    const cuda::FrameResult fr = r.render(f, table.data(), int(table.size()), nullptr, kc, nullptr);
+    res.samples = fr.samples;
+    res.fetches = fr.fetches;
+  }
+  for (int i = 0; i < a.warmup; ++i)
+    r.render(f, table.data(), int(table.size()), nullptr, k, nullptr);
+  std::vector<double> ms;
+  for (int i = 0; i < a.frames; ++i) {
+    const cuda::FrameResult fr = r.render(f, table.data(), int(table.size()), nullptr, k, nullptr);
+    ms.push_back(fr.kernelMs);
+    res.blockThreads = fr.blockThreads;
+    res.sharedBytes = fr.sharedBytes;
+    if (fr.samples != res.samples) {
+      std::fprintf(stderr, "warning: sample count changed between frames (%llu vs %llu)\n",
+                   (unsigned long long)fr.samples, (unsigned long long)res.samples);
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  res.medianMs = ms[ms.size() / 2];
+  res.minMs = ms.front();
+  res.p90Ms = ms[std::min(ms.size() - 1, ms.size() * 9 / 10)];
+  return res;
+}
+
+int run(const Args& a) {
+  cuda::FrameRenderer r(0);
+  const cuda::DeviceInfo& dev = r.device();
+  char date[64];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  std::printf("device: %s, clock %d MHz, L2 %.0f MiB\ndate: %s\ncommand: %s\n",
+              dev.describe().c_str(), dev.clockKHz / 1000, double(dev.l2Bytes) / (1 << 20), date,
+              a.command.c_str());
+
+  nlohmann::json out;
+  out["device"] = dev.describe();
+  out["date"] = date;
+  out["command"] = a.command;
+  std::map<int, double> ceiling;  // trilinear oblique Gsamples/s per volume size
+  std::vector<Result> results;
+  std::shared_ptr<Volume> prev;
+
+  for (int n : a.ncu ? std::vector<int>{512} : a.volumes) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::shared_ptr<Volume> vol;
+    if (n > 512 && prev && prev->dims().x * 2 == n) {
+      vol = std::make_shared<Volume>(upsample2x(*prev));
+    } else {
+      vol = std::make_shared<Volume>(testing::sheppLogan(n));
+    }
+    std::printf("\nvolume %d^3 u8 (shepp-logan%s) made in %.1f s\n", n,
+                vol->source == "upsampled phantom" ? ", 2x upsampled" : "",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (!a.ncu) {
+      for (const CeilingResult& c : measureTextureCeiling(n, 21)) {
+        std::printf("  ceiling  %-40s %8.1f Gsamples/s (%.3f ms)\n", c.what.c_str(),
+                    c.gsamplesPerSecond, c.ms);
+        out["ceiling"].push_back({{"what", c.what},
+                                  {"volume", c.volumeSize},
+                                  {"gsamples_per_s", c.gsamplesPerSecond},
+                                  {"ms", c.ms}});
+        if (c.what.find("trilinear") != std::string::npos &&
+            c.what.find("oblique") != std::string::npos) {
+          ceiling[n] = c.gsamplesPerSecond;
+        }
+      }
+    }
+    cuda::VolumeUpload up;
+    up.data = vol->data();
+    up.dims = {n, n, n};
+    up.type = cuda::VoxelKind::U8;
+    up.sampleScale = sampleScale(VoxelType::U8);
+    up.what = vol->source;
+    r.setVolume(up);
+
+    std::vector<Config> configs;
+    if (a.ncu) {
+      configs.push_back({"ncu", n, 1024, true, 0.5f});
+    } else {
+      for (int img : a.images) {
+        for (bool shaded : {false, true}) {
+          for (float step : {0.5f, 1.0f})
+            configs.push_back({"main", n, img, shaded, step});
+        }
+      }
+      if (a.sweeps) {
+        for (bool shaded : {false, true}) {
+          Config c{"tf-path", n, 1024, shaded, 0.5f};
+          c.table = cuda::TablePath::Texture;
+          configs.push_back(c);
+        }
+        if (n == 512) {
+          struct Shape {
+            int w, h, k;
+          };
+          for (bool shaded : {false, true}) {
+            for (Shape s : {Shape{32, 4, 4}, Shape{16, 8, 4}, Shape{8, 8, 4}, Shape{32, 8, 4},
+                            Shape{16, 16, 4}, Shape{64, 4, 4}, Shape{8, 4, 4}, Shape{32, 4, 2},
+                            Shape{32, 4, 1}, Shape{64, 8, 8}}) {
+              Config c{"tiles", n, 1024, shaded, 0.5f};
+              c.tileW = s.w;
+              c.tileH = s.h;
+              c.k = s.k;
+              configs.push_back(c);
+            }
+          }
+        }
+      }
+    }
+    for (const Config& c : configs) {
+      Result res = measure(r, *vol, c, a);
+      results.push_back(res);
+      const double gsps = double(res.samples) / (res.medianMs * 1e6);
+      const double gfps = double(res.fetches) / (res.medianMs * 1e6);
+      const double ceil = ceiling.count(n) ? ceiling[n] : 0.0;
+      std::printf(
+          "  %-7s %4d^3 %4d^2 %-8s step %.1f tf %-7s tile %2dx%-2d k%d: %8.3f ms (min %.3f, p90 "
+          "%.3f)  %7.1f Gsamples/s  %7.1f Gfetch/s  %5.1f%% / %5.1f%% of ceiling\n",
+          c.group.c_str(), n, c.image, c.shaded ? "shaded" : "unshaded", c.step, tableName(c.table),
+          c.tileW, c.tileH, c.k, res.medianMs, res.minMs, res.p90Ms, gsps, gfps,
+          ceil > 0 ? 100 * gsps / ceil : 0.0, ceil > 0 ? 100 * gfps / ceil : 0.0);
+      std::fflush(stdout);
+      out["results"].push_back({{"group", c.group},
+                                {"volume", n},
+                                {"image", c.image},
+                                {"shaded", c.shaded},
+                                {"step", c.step},
+                                {"table", tableName(c.table)},
+                                {"tile", {c.tileW, c.tileH}},
+                                {"k", c.k},
+                                {"median_ms", res.medianMs},
+                                {"min_ms", res.minMs},
+                                {"p90_ms", res.p90Ms},
+                                {"frames", a.frames},
+                                {"samples", res.samples},
+                                {"fetches", res.fetches},
+                                {"gsamples_per_s", gsps},
+                                {"gfetches_per_s", gfps},
+                                {"rays_per_s", double(c.image) * c.image / (res.medianMs * 1e-3)},
+                                {"ceiling_gsamples_per_s", ceil},
+                                {"fraction_of_ceiling_samples", ceil > 0 ? gsps / ceil : 0.0},
+                                {"fraction_of_ceiling_fetches", ceil > 0 ? gfps / ceil : 0.0},
+                                {"block_threads", res.blockThreads},
+                                {"shared_bytes", res.sharedBytes}});
+    }
+    prev = vol;
+  }
+
+  // Summary: the main matrix, one line each.
+  std::printf(
+      "\nsummary (median ms/frame; Gsamples/s; %% of the trilinear ceiling, fetches incl. "
+      "gradients)\n");
+  std::printf("%6s %6s %-8s %5s %10s %10s %8s %8s\n", "volume", "image", "shading", "step", "ms",
+              "Gsamp/s", "%samp", "%fetch");
+  for (const Result& res : results) {
+    if (res.c.group != "main" && res.c.group != "ncu") continue;
+    const double ceil = ceiling.count(res.c.volume) ? ceiling[res.c.volume] : 0.0;
+    const double gsps = double(res.samples) / (res.medianMs * 1e6);
+    const double gfps = double(res.fetches) / (res.medianMs * 1e6);
+    std::printf("%6d %6d %-8s %5.1f %10.3f %10.1f %7.1f%% %7.1f%%\n", res.c.volume, res.c.image,
+                res.c.shaded ? "shaded" : "unshaded", res.c.step, res.medianMs, gsps,
+                ceil > 0 ? 100 * gsps / ceil : 0.0, ceil > 0 ? 100 * gfps / ceil : 0.0);
+  }
+  if (!a.json.empty()) {
+    std::ofstream(a.json) << out.dump(2) << "\n";
+    std::printf("wrote %s\n", a.json.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace volcast::bench
+
+int main(int argc, char** argv) {
+  try {
+    return volcast::bench::run(volcast::bench::parseArgs(argc, argv));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_cuda_render: %s\n", e.what());
+    return 3;
+  }
+}
