@@ -156,7 +156,7 @@ Result measure(cuda::FrameRenderer& r, const Volume& vol, const Config& c, const
   k.table = c.table;
   Result res;
   res.c = c;
-  {  // one counting frame: every volume fetch, gradients included
+  if (!a.ncu) {  // one counting frame: every volume fetch, gradients included
     cuda::KernelOptions kc = k;
     kc.countFetches = true;
     const cuda::FrameResult fr = r.render(f, table.data(), int(table.size()), nullptr, kc, nullptr);
@@ -171,7 +171,7 @@ Result measure(cuda::FrameRenderer& r, const Volume& vol, const Config& c, const
     ms.push_back(fr.kernelMs);
     res.blockThreads = fr.blockThreads;
     res.sharedBytes = fr.sharedBytes;
-    if (fr.samples != res.samples) {
+    if (!a.ncu && fr.samples != res.samples) {
       std::fprintf(stderr, "warning: sample count changed between frames (%llu vs %llu)\n",
                    (unsigned long long)fr.samples, (unsigned long long)res.samples);
     }
@@ -236,6 +236,7 @@ int run(const Args& a) {
 
     std::vector<Config> configs;
     if (a.ncu) {
+      configs.push_back({"ncu", n, 1024, false, 0.5f});
       configs.push_back({"ncu", n, 1024, true, 0.5f});
     } else {
       for (int img : a.images) {

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# One call on the GPU machine: (re)use or build the binaries, run the GPU tests, the sanitizers,
+# the benchmarks and a short ncu profile; logs go to $OUT (at most 8 files come back).
+# Run from the tree's root: bash bench/cuda/device_run.sh [tests|sanitize|bench|ncu|cli ...]
+# (no arguments: all). Binaries: prebuilt/ when it runs here, else a fresh `cmake --preset gpu`.
+set -uo pipefail
+OUT=${OUT:-/tmp/out}
+mkdir -p "$OUT"
+stages=${*:-"tests sanitize bench ncu cli"}
+export LD_LIBRARY_PATH=/usr/local/cuda/lib64:/usr/local/cuda/lib:${LD_LIBRARY_PATH:-}
+export VOLCAST_DATA_DIR=$PWD/data
+log() { echo "== $*" | tee -a "$OUT/summary.log"; }
+
+{
+  date -u
+  nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv
+  nvcc --version | tail -2
+  cmake --version | head -1
+} >"$OUT/env_build.log" 2>&1
+
+bin=prebuilt
+if ! $bin/volcast_gpu_tests --gtest_list_tests >/dev/null 2>>"$OUT/env_build.log"; then
+  log "prebuilt binaries do not run here; building"
+  gtest_flag=""
+  [ -e /usr/lib/x86_64-linux-gnu/libgtest.a ] || [ -e /usr/lib/libgtest.a ] ||
+    gtest_flag="-DVOLCAST_GTEST_SOURCE_DIR=$PWD/googletest"
+  cmake --preset gpu -G Ninja $gtest_flag >>"$OUT/env_build.log" 2>&1 &&
+    cmake --build build/gpu -j16 >>"$OUT/env_build.log" 2>&1 || { log "build failed"; tail -30 "$OUT/env_build.log"; exit 1; }
+  mkdir -p built && cp build/gpu/tests/volcast_gpu_tests build/gpu/bin/bench_cuda_render build/gpu/bin/volcast built/
+  bin=built
+fi
+log "binaries: $bin"
+
+for stage in $stages; do
+  case $stage in
+    tests)
+      log "gpu tests"
+      timeout 300 $bin/volcast_gpu_tests 2>&1 >"$OUT/gpu_tests.log"
+      log "gpu tests rc=$? $(grep -E '^\[  (PASSED|FAILED) ' "$OUT/gpu_tests.log" | tr '\n' ' ')"
+      grep -E '^\[  FAILED  \]' "$OUT/gpu_tests.log" | head -20 | tee -a "$OUT/summary.log"
+      ;;
+    sanitize)
+      for tool in memcheck racecheck initcheck synccheck; do
+        log "compute-sanitizer $tool"
+        extra=""
+        [ $tool = memcheck ] && extra="--leak-check full"
+        timeout 240 compute-sanitizer --tool $tool $extra --error-exitcode 9 \
+          $bin/volcast_gpu_tests --gtest_brief=1 >>"$OUT/sanitizer.log" 2>&1
+        rc=$?
+        log "$tool rc=$rc: $(grep -E '=+ (ERROR SUMMARY|RACECHECK SUMMARY|LEAK SUMMARY)' "$OUT/sanitizer.log" | tail -2 | tr '\n' ' ')"
+      done
+      ;;
+    bench)
+      log "bench"
+      timeout 420 $bin/bench_cuda_render --json "$OUT/bench.json" >"$OUT/bench.log" 2>&1
+      log "bench rc=$?"
+      sed -n '/^summary/,$p' "$OUT/bench.log" | tee -a "$OUT/summary.log"
+      ;;
+    ncu)
+      log "ncu"
+      timeout 200 ncu --clock-control none --kernel-name regex:renderTilesKernel --launch-count 4 \
+        --section SpeedOfLight --section Occupancy --section LaunchStats \
+        --section MemoryWorkloadAnalysis --section ComputeWorkloadAnalysis \
+        --section WarpStateStats --section SchedulerStats \
+        $bin/bench_cuda_render --ncu --frames 1 >"$OUT/ncu.txt" 2>&1
+      log "ncu rc=$?"
+      ;;
+    cli)
+      log "cli"
+      {
+        for b in cuda auto cpu; do
+          png=/tmp/render_$b.png
+          [ $b = cuda ] && png=$OUT/render_cuda.png
+          $bin/volcast render --backend $b --size 512 --demo-size 128 -o $png --stats
+          echo "rc=$?"
+        done
+        $bin/volcast render --backend cuda --ess corners -o /tmp/x.png; echo "ess corners rc=$?"
+      } >/tmp/cli.log 2>&1
+      tee -a "$OUT/summary.log" </tmp/cli.log
+      ;;
+  esac
+done
+log "done"
+cat "$OUT/summary.log"
