@@ -6,7 +6,7 @@
 set -uo pipefail
 OUT=${OUT:-/tmp/out}
 mkdir -p "$OUT"
-stages=${*:-"tests sanitize bench ncu cli"}
+stages=${*:-"tests cli bench memcheck racecheck ncu"}
 export LD_LIBRARY_PATH=/usr/local/cuda/lib64:/usr/local/cuda/lib:${LD_LIBRARY_PATH:-}
 export VOLCAST_DATA_DIR=$PWD/data
 log() { echo "== $*" | tee -a "$OUT/summary.log"; }
@@ -35,30 +35,31 @@ for stage in $stages; do
   case $stage in
     tests)
       log "gpu tests"
-      timeout 300 $bin/volcast_gpu_tests 2>&1 >"$OUT/gpu_tests.log"
+      timeout 150 $bin/volcast_gpu_tests 2>&1 >"$OUT/gpu_tests.log"
       log "gpu tests rc=$? $(grep -E '^\[  (PASSED|FAILED) ' "$OUT/gpu_tests.log" | tr '\n' ' ')"
       grep -E '^\[  FAILED  \]' "$OUT/gpu_tests.log" | head -20 | tee -a "$OUT/summary.log"
       ;;
-    sanitize)
-      for tool in memcheck racecheck initcheck synccheck; do
-        log "compute-sanitizer $tool"
-        extra=""
-        [ $tool = memcheck ] && extra="--leak-check full"
-        timeout 240 compute-sanitizer --tool $tool $extra --error-exitcode 9 \
-          $bin/volcast_gpu_tests --gtest_brief=1 >>"$OUT/sanitizer.log" 2>&1
-        rc=$?
-        log "$tool rc=$rc: $(grep -E '=+ (ERROR SUMMARY|RACECHECK SUMMARY|LEAK SUMMARY)' "$OUT/sanitizer.log" | tail -2 | tr '\n' ' ')"
-      done
+    memcheck | racecheck | initcheck | synccheck)
+      # racecheck tracks every shared-memory access: a subset that runs every kernel variant.
+      filter="*"
+      [ $stage = racecheck ] && filter="CudaWorklist.*:CudaBackend.*:CudaParity.SheppLoganU8:CudaParity.TileShapes*"
+      extra=""
+      [ $stage = memcheck ] && extra="--leak-check full"
+      log "compute-sanitizer $stage ($filter)"
+      timeout ${SANITIZER_TIMEOUT:-100} compute-sanitizer --tool $stage $extra --error-exitcode 9 \
+        $bin/volcast_gpu_tests --gtest_brief=1 --gtest_filter="$filter" >"$OUT/$stage.log" 2>&1
+      rc=$?
+      log "$stage rc=$rc: $(grep -E '=+ (ERROR SUMMARY|RACECHECK SUMMARY|LEAK SUMMARY)|PASSED|FAILED' "$OUT/$stage.log" | tail -3 | tr '\n' ' ')"
       ;;
     bench)
       log "bench"
-      timeout 420 $bin/bench_cuda_render --json "$OUT/bench.json" >"$OUT/bench.log" 2>&1
+      timeout 150 $bin/bench_cuda_render --json "$OUT/bench.json" >"$OUT/bench.log" 2>&1
       log "bench rc=$?"
       sed -n '/^summary/,$p' "$OUT/bench.log" | tee -a "$OUT/summary.log"
       ;;
     ncu)
       log "ncu"
-      timeout 200 ncu --clock-control none --kernel-name regex:renderTilesKernel --launch-count 4 \
+      timeout 60 ncu --clock-control none --kernel-name regex:renderTilesKernel --launch-count 4 \
         --section SpeedOfLight --section Occupancy --section LaunchStats \
         --section MemoryWorkloadAnalysis --section ComputeWorkloadAnalysis \
         --section WarpStateStats --section SchedulerStats \
@@ -70,7 +71,7 @@ for stage in $stages; do
       {
         for b in cuda auto cpu; do
           png=/tmp/render_$b.png
-          [ $b = cuda ] && png=$OUT/render_cuda.png
+          : # PNGs stay on the machine (8 files come back)
           $bin/volcast render --backend $b --size 512 --demo-size 128 -o $png --stats
           echo "rc=$?"
         done

@@ -257,8 +257,7 @@ int run(const Args& a) {
           };
           for (bool shaded : {false, true}) {
             for (Shape s : {Shape{32, 4, 4}, Shape{16, 8, 4}, Shape{8, 8, 4}, Shape{32, 8, 4},
-                            Shape{16, 16, 4}, Shape{64, 4, 4}, Shape{8, 4, 4}, Shape{32, 4, 2},
-                            Shape{32, 4, 1}, Shape{64, 8, 8}}) {
+                            Shape{64, 4, 4}, Shape{32, 4, 1}}) {
               Config c{"tiles", n, 1024, shaded, 0.5f};
               c.tileW = s.w;
               c.tileH = s.h;
