@@ -41,8 +41,8 @@ for stage in $stages; do
       ;;
     memcheck | racecheck | initcheck | synccheck)
       # racecheck tracks every shared-memory access: a subset that runs every kernel variant.
-      filter="*"
-      [ $stage = racecheck ] && filter="CudaWorklist.*:CudaBackend.*:CudaParity.SheppLoganU8:CudaParity.TileShapes*"
+      filter=${SANITIZER_FILTER:-*}
+      [ $stage = racecheck ] && filter=${RACECHECK_FILTER:-"CudaWorklist.*:CudaBackend.*:CudaParity.SheppLoganU8:CudaParity.TileShapes*"}
       extra=""
       [ $stage = memcheck ] && extra="--leak-check full"
       log "compute-sanitizer $stage ($filter)"
@@ -54,6 +54,13 @@ for stage in $stages; do
     bench)
       log "bench"
       timeout 150 $bin/bench_cuda_render --json "$OUT/bench.json" >"$OUT/bench.log" 2>&1
+      log "bench rc=$?"
+      sed -n '/^summary/,$p' "$OUT/bench.log" | tee -a "$OUT/summary.log"
+      ;;
+    benchquick)
+      log "bench (quick: 512^3, 1024^2)"
+      timeout 45 $bin/bench_cuda_render --volumes 512 --images 1024 --no-sweeps \
+        --json "$OUT/bench.json" >"$OUT/bench.log" 2>&1
       log "bench rc=$?"
       sed -n '/^summary/,$p' "$OUT/bench.log" | tee -a "$OUT/summary.log"
       ;;
