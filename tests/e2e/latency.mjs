@@ -31,6 +31,7 @@ export async function measureLatency({ url, size = '256x256', moves = 60, stepMs
       const v = window.volcastViewer, c = v.connection;
       return c.pending === null && v.lastFrame.final && v.lastFrame.inputSeq === c.seq;
     }, null, { timeout: 60000, polling: 5 });
+    await settled();  // the page's own first message is shown
     const mark = () => page.evaluate(() => window.volcastViewer.latencies.length);
     const since = (n) => page.evaluate((k) => window.volcastViewer.latencies.slice(k), n);
     const server = () => page.evaluate(() => window.volcastViewer.lastFrame);

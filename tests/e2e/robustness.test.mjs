@@ -15,6 +15,10 @@ before(async () => {
   viewer = await browser.newPage();
   await viewer.goto(`${server.url}?size=96x96`);
   await waitForFrames(viewer, { final: true });
+  await viewer.waitForFunction(() => {
+    const v = window.volcastViewer, c = v.connection;
+    return c.pending === null && v.lastFrame.final && v.lastFrame.inputSeq === c.seq;
+  }, null, { timeout: 20000, polling: 20 });
 });
 after(async () => {
   await browser?.close();

@@ -31,6 +31,7 @@ async function openViewer(query = `?size=${SIZE}`) {
   page.on('pageerror', (e) => pageErrors.push(e.message));
   await page.goto(server.url + query);
   await waitForFrames(page, { final: true });
+  await settle(page, async () => {});  // the final frame of the page's own first message
   return page;
 }
 
