@@ -237,9 +237,10 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
     const Outgoing out = std::move(queue_.front());
     queue_.pop_front();
     if (!out.frame) --queuedText_;
-    if (ec) {
+    if (ec) {  // the peer is gone: drop what was queued
       writing_ = false;
       queue_.clear();
+      queuedText_ = 0;
       return;
     }
     if (out.frame) ctx_->render->frameSent(clientId_);
