@@ -47,6 +47,7 @@ const connection = new Connection(url, {
   onFrame: (header, bytes, inputTime) => frames.show(header, bytes, inputTime),
   onError: (message) => {
     debug.errors.push(message);
+    if (debug.errors.length > 100) debug.errors.shift();
     status(message, true);
   },
   onStatus: (text, isError) => status(text, isError),
