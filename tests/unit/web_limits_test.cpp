@@ -50,8 +50,9 @@ TEST(WebHistogram, CountsEveryVoxelInItsBin) {
   for (int64_t z = 0; z < 13; ++z)
     for (int64_t y = 0; y < 9; ++y)
       for (int64_t x = 0; x < 17; ++x) {
-        const double value = v.valueAt(x, y, z);
-        const int b = std::min(63, int((value - r.min) / (r.max - r.min) * 64));
+        // Exact integer arithmetic: bin = floor((v - min) * 64 / (max - min)).
+        const auto value = int64_t(v.valueAt(x, y, z)), lo = int64_t(r.min), hi = int64_t(r.max);
+        const int b = int(std::min<int64_t>(63, (value - lo) * 64 / (hi - lo)));
         ++expected[size_t(b)];
       }
   EXPECT_EQ(h.counts, expected) << "seed " << seed;

@@ -8,13 +8,16 @@
 namespace volcast::web {
 
 namespace {
+// Bin of x: floor((x - lo) * bins / width), multiplied before dividing so integer voxel types
+// land exactly (a value on a bin edge goes to the upper bin).
 template <class T>
-void accumulate(const T* v, uint64_t n, double lo, double scale, std::vector<uint64_t>& counts) {
+void accumulate(const T* v, uint64_t n, double lo, double width, std::vector<uint64_t>& counts) {
   const int last = int(counts.size()) - 1;
+  const double bins = double(counts.size());
   for (uint64_t i = 0; i < n; ++i) {
     const double x = double(v[i]);
     if (!std::isfinite(x)) continue;
-    const int b = std::clamp(int((x - lo) * scale), 0, last);
+    const int b = std::clamp(int((x - lo) * bins / width), 0, last);
     ++counts[size_t(b)];
   }
 }
@@ -31,20 +34,20 @@ Histogram computeHistogram(const Volume& volume, int bins) {
   const ValueRange r = volume.valueRange();
   h.lo = r.min;
   h.hi = r.max > r.min ? r.max : r.min + 1;
-  const double scale = bins / (h.hi - h.lo);
+  const double width = h.hi - h.lo;
   const uint64_t n = volume.voxelCount();
   switch (volume.type()) {
     case VoxelType::U8:
-      accumulate(volume.as<uint8_t>(), n, h.lo, scale, h.counts);
+      accumulate(volume.as<uint8_t>(), n, h.lo, width, h.counts);
       break;
     case VoxelType::U16:
-      accumulate(volume.as<uint16_t>(), n, h.lo, scale, h.counts);
+      accumulate(volume.as<uint16_t>(), n, h.lo, width, h.counts);
       break;
     case VoxelType::I16:
-      accumulate(volume.as<int16_t>(), n, h.lo, scale, h.counts);
+      accumulate(volume.as<int16_t>(), n, h.lo, width, h.counts);
       break;
     case VoxelType::F32:
-      accumulate(volume.as<float>(), n, h.lo, scale, h.counts);
+      accumulate(volume.as<float>(), n, h.lo, width, h.counts);
       break;
   }
   return h;
