@@ -2,7 +2,9 @@
 # Browser tests of `volcast serve`: Debian's headless chromium driven by playwright-core (installed
 # with `npm ci` from the committed lock file, no browser download) against the freshly built
 # volcast of the CI build: the viewer, hostile input, a bounded load test (RSS sampled) and the
-# input-to-display latency. Results (JSON) land in tests/e2e/results/.
+# input-to-display latency. Then the hostile-input and a shorter load test once more against the
+# ASan + UBSan build of the server, where that build exists. Results (JSON) land in
+# tests/e2e/results/.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 build="${VOLCAST_BROWSER_BUILD:-build/ci}"
@@ -34,3 +36,16 @@ npm ci --no-audit --no-fund --loglevel=error
 export VOLCAST_BIN_DIR="$build/bin"
 node --test --test-concurrency=1 --test-reporter=spec \
   viewer.test.mjs robustness.test.mjs load.test.mjs latency.test.mjs
+
+# The same hostile input, and a shorter load, against the sanitizer build (quarantine off so
+# its RSS means what it says; any finding aborts the server and fails its exit-code check).
+san="$(cd .. && cd .. && pwd)/build/sanitize/bin"
+if [ -x "$san/volcast" ] && [ -x "$san/volcast_ws_client" ] && "$san/volcast" serve --help >/dev/null 2>&1; then
+  echo "browser: hostile input and load against the ASan + UBSan server"
+  VOLCAST_BIN_DIR="$san" VOLCAST_LOAD_CLIENTS=10 VOLCAST_LOAD_FRAMES=100 VOLCAST_RESULTS_TAG=-asan \
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:quarantine_size_mb=0 \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    node --test --test-concurrency=1 --test-reporter=spec robustness.test.mjs load.test.mjs
+else
+  echo "browser: no sanitizer build of volcast serve at $san; its pass is skipped"
+fi

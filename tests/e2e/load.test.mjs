@@ -13,11 +13,12 @@ import { repoRoot, startServer, volcastBinary } from './lib/server.mjs';
 const run = promisify(execFile);
 const CLIENTS = Number(process.env.VOLCAST_LOAD_CLIENTS || 20);
 const FRAMES = Number(process.env.VOLCAST_LOAD_FRAMES || 200);
+const TAG = process.env.VOLCAST_RESULTS_TAG || '';  // e.g. '-asan' for the sanitizer pass
 
 async function round(server, label, outDir) {
   const samples = [];
   const timer = setInterval(() => samples.push(server.rssKiB()), 100);
-  const json = path.join(outDir, `load-${label}.json`);
+  const json = path.join(outDir, `load${TAG}-${label}.json`);
   try {
     const { stdout } = await run(volcastBinary('volcast_ws_client'), [
       '--port', String(server.port), '--clients', String(CLIENTS), '--frames', String(FRAMES),
@@ -49,7 +50,7 @@ test(`${CLIENTS} clients x ${FRAMES} frames, twice: no errors, memory flat`, { t
       rssKiB: { start: rssStart, afterRound1: first.rssAfter, afterRound2: second.rssAfter, peakRound1: peak1, peakRound2: peak2 },
       round1: first.result, round2: second.result,
     };
-    writeFileSync(path.join(outDir, 'load.json'), `${JSON.stringify(report, null, 2)}\n`);
+    writeFileSync(path.join(outDir, `load${TAG}.json`), `${JSON.stringify(report, null, 2)}\n`);
     console.log(`# RSS KiB: start ${rssStart}, after round 1 ${first.rssAfter} (peak ${peak1}), after round 2 ${second.rssAfter} (peak ${peak2})`);
     // Round 2 does as much work again: a leak per frame or per client would show as growth
     // here. 8 MiB of slack for allocator noise.
