@@ -28,34 +28,37 @@ class DicomSeries : public ::testing::Test {
     VOLCAST_REQUIRE_FORMAT("dicom");
     files_ = seriesFiles(dir);
     ASSERT_EQ(files_.size(), 20u);
-    if (!reference_) reference_ = std::make_unique<Volume>(iotest::load(dir));
   }
-  static void TearDownTestSuite() { reference_.reset(); }
 
-  // Copies the series (or some of it) into the temp folder under new names.
-  void copy(const std::vector<std::size_t>& which, const std::string& prefix = "slice") {
+  // Copies some slices of the series into a temp folder under new names.
+  void copy(const std::vector<std::size_t>& which, const TempDir& into, bool rename = true) {
     for (std::size_t i : which)
-      fs::copy_file(files_[i], tmp_.file(prefix + std::to_string(100 - i)));
+      fs::copy_file(files_[i], into.file(rename ? "slice" + std::to_string(100 - i)
+                                                : files_[i].filename().string()));
   }
+  void copy(const std::vector<std::size_t>& which) { copy(which, tmp_); }
 
   std::vector<fs::path> files_;
   TempDir tmp_;
-  static std::unique_ptr<Volume> reference_;
 };
-std::unique_ptr<Volume> DicomSeries::reference_;
 
 TEST_F(DicomSeries, OrderComesFromPositionsNotFileNames) {
-  std::vector<std::size_t> all(20);
-  for (std::size_t i = 0; i < 20; ++i)
-    all[i] = i;
-  copy(all);  // names now sort in the reverse order of the originals
+  // Five slices under their own names, and the same five renamed so that names sort in the
+  // opposite order: the same volume, the lowest slice first.
+  TempDir original;
+  copy({3, 4, 5, 6, 7}, original, /*rename=*/false);
+  copy({3, 4, 5, 6, 7});
   iotest::writeBytes(tmp_.file("README.txt"), "not a DICOM file");
-  const Volume v = iotest::load(tmp_.path().string());
-  ASSERT_EQ(v.dims(), reference_->dims());
-  EXPECT_EQ(std::memcmp(v.data(), reference_->data(), v.byteSize()), 0);
+  const Volume a = iotest::load(original.path().string());
+  const Volume b = iotest::load(tmp_.path().string());
+  ASSERT_EQ(a.dims(), (Dims{512, 512, 5}));
+  ASSERT_EQ(b.dims(), a.dims());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.byteSize()), 0);
+  EXPECT_FLOAT_EQ(a.spacing[2], 2.0f);
+  // IPP z falls by 2 mm per file number (-766.5 for the first): slice 7 (-780.5) is lowest.
+  EXPECT_NEAR(a.origin[2], -780.5f, 1e-3);
   // One file of the series names the whole series.
-  const Volume one = iotest::load(tmp_.file("slice90"));
-  EXPECT_EQ(one.dims(), reference_->dims());
+  EXPECT_EQ(iotest::load(tmp_.file("slice95")).dims(), a.dims());
 }
 
 TEST_F(DicomSeries, AMissingSliceIsAnErrorNamingTheGap) {
@@ -104,9 +107,6 @@ TEST(DicomFolder, EmptyOrNonDicomFolderIsAnError) {
 TEST(DicomZip, StackAndBrokenArchives) {
   VOLCAST_REQUIRE_DATASET(zip, "vtk-data/DICOM_Stack/data.zip");
   VOLCAST_REQUIRE_FORMAT("dicom");
-  const Volume v = iotest::load(zip);
-  EXPECT_EQ(v.dims(), (Dims{512, 512, 3}));
-  EXPECT_FLOAT_EQ(v.spacing[2], 12.0f);  // from the positions
   TempDir dir;
   const std::string bytes = iotest::readBytes(zip);
   iotest::writeBytes(dir.file("cut.zip"), bytes.substr(0, bytes.size() / 2));

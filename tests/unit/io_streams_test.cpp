@@ -34,12 +34,14 @@ std::string readAll(ByteReader& r) {
 
 TEST(InflateReader, ReadsGzipZlibAndConcatenatedMembers) {
   const std::string a = randomText(100000, 1), b = randomText(5000, 2);
+  // (The compressed bytes must outlive the reader, which only views them.)
+  const std::string gz = iotest::compress(a, true), zl = iotest::compress(a, false);
   {
-    InflateReader r(span(iotest::compress(a, true)), "f", "data");
+    InflateReader r(span(gz), "f", "data");
     EXPECT_EQ(readAll(r), a);
   }
   {
-    InflateReader r(span(iotest::compress(a, false)), "f", "data");
+    InflateReader r(span(zl), "f", "data");
     EXPECT_EQ(readAll(r), a);
   }
   {

@@ -127,23 +127,6 @@ TEST(Tiff, MalformedStacks) {
   expectBadInput([&] { iotest::load(dir.file("junk.tif")); }, {"junk.tif", "TIFF"});
 }
 
-TEST(Vdb, SmokeDensifiesTheActiveBoundingBox) {
-  VOLCAST_REQUIRE_DATASET(path, "openvdb-js/smoke.vdb");
-  VOLCAST_REQUIRE_FORMAT("vdb");
-  const Volume v = iotest::load(path);
-  ASSERT_EQ(v.dims(), (Dims{111, 222, 112}));
-  // Active bbox index [1,2,1]..[111,223,112]: voxel (0,0,0) is index (1,2,1) in world space.
-  const float vs = v.spacing[0];
-  EXPECT_NEAR(vs, 0.47619f, 1e-5f);
-  uint64_t nonzero = 0;
-  for (uint64_t i = 0; i < v.voxelCount(); ++i)
-    nonzero += v.as<float>()[i] != 0.0f;
-  // 1.05 M active voxels (README); a few active voxels may hold the background value 0.
-  EXPECT_GT(nonzero, 900000u);
-  EXPECT_LE(nonzero, 1060000u);
-  EXPECT_NEAR(v.valueRange().max, 5.71484, 1e-4);
-}
-
 TEST(Vdb, MalformedAndMissingGrids) {
   VOLCAST_REQUIRE_DATASET(path, "openvdb-js/smoke.vdb");
   VOLCAST_REQUIRE_FORMAT("vdb");

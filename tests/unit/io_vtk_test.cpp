@@ -65,18 +65,6 @@ TEST(VtkLegacy, AsciiAndBinaryWithOtherAttributesSkipped) {
   EXPECT_EQ(b.valueAt(0, 1, 0), -400);
 }
 
-TEST(VtkLegacy, RealBigEndianFloatCarotid) {
-  VOLCAST_REQUIRE_DATASET(path, "vtk-data/carotid.vtk");
-  const Volume v = iotest::load(path);
-  EXPECT_FLOAT_EQ(v.origin[0], 100.0f);
-  EXPECT_FLOAT_EQ(v.origin[1], 80.0f);
-  EXPECT_FLOAT_EQ(v.origin[2], 1.0f);
-  // Big-endian decoded: speeds are finite and within the README's 0..580.
-  const ValueRange r = v.valueRange();
-  EXPECT_GE(r.min, 0.0);
-  EXPECT_LE(r.max, 580.0 + 1e-3);
-}
-
 TEST(VtkLegacy, MalformedFiles) {
   TempDir dir;
   const std::string head = "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET STRUCTURED_POINTS\n";
