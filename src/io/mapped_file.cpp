@@ -32,14 +32,18 @@ std::shared_ptr<MappedFile> MappedFile::open(const std::string& path) {
   if (S_ISDIR(st.st_mode)) throwBadInput(path, "file", "a file", "a directory");
   if (S_ISREG(st.st_mode) && st.st_size > 0) {
     // Private + writable: pages stay shared with the page cache until someone writes.
-    void* p =
-        ::mmap(nullptr, std::size_t(st.st_size), PROT_READ | PROT_WRITE, MAP_PRIVATE, fd.fd, 0);
-    if (p != MAP_FAILED) {
-      f->data_ = static_cast<std::byte*>(p);
-      f->size_ = std::size_t(st.st_size);
-      f->mapped_ = true;
-      return f;
+    // MAP_NORESERVE: mapping a file larger than memory commits nothing (readers refuse such
+    // volumes by size before touching them).
+    const std::size_t size = std::size_t(st.st_size);
+    void* p = ::mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_NORESERVE, fd.fd, 0);
+    if (p == MAP_FAILED) {
+      throw Error(ErrorKind::Runtime, path + ": cannot memory-map " + std::to_string(size) +
+                                          " bytes: " + std::strerror(errno));
     }
+    f->data_ = static_cast<std::byte*>(p);
+    f->size_ = size;
+    f->mapped_ = true;
+    return f;
   }
   // Not mappable (a pipe, an empty or special file): read it.
   std::byte buf[1 << 16];

@@ -137,6 +137,9 @@ CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::stri
     return s;
   };
   if (c.dims[0] < 1 || c.dims[0] > 7) throwBadInput(file, "dim[0]", "1 to 7", dimText());
+  for (int i = 4; i <= c.dims[0]; ++i) {
+    if (c.dims[i] <= 0) c.dims[i] = 1;  // unused time/extra axes: nifticlib reads them as 1 too
+  }
   for (int i = 1; i <= c.dims[0]; ++i) {
     if (c.dims[i] <= 0) throwBadInput(file, "dim", "positive sizes dim[1..dim[0]]", dimText());
     if (c.dims[i] >= (int64_t(1) << 31)) throwBadInput(file, "dim", "sizes below 2^31", dimText());
