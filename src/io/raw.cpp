@@ -2,9 +2,12 @@
 // a small JSON sidecar (FILE.json), or from the file name (name_64x64x32_uint8.raw).
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
+#include <vector>
 
 #include "io/readers.h"
 #include "io/streams.h"
@@ -133,26 +136,35 @@ Volume readRawDescribed(const std::string& path, const LoadContext& ctx) {
     return readRawDescription(MappedFile::open(path), d, ctx, sidecar + " dims");
   }
   // name_64x64x32_uint8.raw: dims and type in the name (kan_inr, Open SciVis naming).
-  const std::string stem = std::filesystem::path(path).filename().string();
-  static const std::regex kDims(R"((\d+)x(\d+)x(\d+))");
-  std::smatch m;
-  if (std::regex_search(stem, m, kDims)) {
-    std::optional<StoredType> type;
-    static const std::regex kWord(R"([A-Za-z0-9]+)");
-    for (auto it = std::sregex_iterator(stem.begin(), stem.end(), kWord);
-         it != std::sregex_iterator() && !type; ++it)
-      type = rawTypeName(it->str());
-    if (type) {
-      RawDescription d;
-      const int64_t x = intField(path, "file name dims", m[1].str());
-      const int64_t y = intField(path, "file name dims", m[2].str());
-      const int64_t z = intField(path, "file name dims", m[3].str());
-      d.dims = {x, y, z};
-      d.type = *type;
-      ctx.note("raw dims " + m.str(0) + " and type " + std::string(storedName(*type)) +
-               " taken from the file name (spacing 1,1,1)");
-      return readRawDescription(MappedFile::open(path), d, ctx, "file name dims");
+  const std::string name = std::filesystem::path(path).filename().string();
+  std::vector<std::string> words;  // runs of letters and digits
+  for (std::size_t i = 0; i < name.size();) {
+    std::size_t j = i;
+    while (j < name.size() && std::isalnum((unsigned char)name[j]))
+      ++j;
+    if (j > i) words.push_back(name.substr(i, j - i));
+    i = j + 1;
+  }
+  std::optional<std::array<int64_t, 3>> dims;
+  std::optional<StoredType> type;
+  for (const std::string& w : words) {
+    // "64x64x32": three whole numbers joined by 'x'.
+    const std::size_t x1 = w.find('x'), x2 = x1 == std::string::npos ? x1 : w.find('x', x1 + 1);
+    if (!dims && x2 != std::string::npos && w.find('x', x2 + 1) == std::string::npos) {
+      const auto a = parseInt(w.substr(0, x1)), b = parseInt(w.substr(x1 + 1, x2 - x1 - 1)),
+                 c = parseInt(w.substr(x2 + 1));
+      if (a && b && c && std::isdigit((unsigned char)w[0])) dims = std::array{*a, *b, *c};
     }
+    if (!type) type = rawTypeName(w);
+  }
+  if (dims && type) {
+    RawDescription d;
+    d.dims = {(*dims)[0], (*dims)[1], (*dims)[2]};
+    d.type = *type;
+    ctx.note("raw dims " + std::to_string(d.dims.x) + "x" + std::to_string(d.dims.y) + "x" +
+             std::to_string(d.dims.z) + " and type " + std::string(storedName(*type)) +
+             " taken from the file name (spacing 1,1,1)");
+    return readRawDescription(MappedFile::open(path), d, ctx, "file name dims");
   }
   throw Error(ErrorKind::Usage,
               path + ": raw volumes need --dims X,Y,Z and --type u8|u16|i16|f32, a sidecar " +

@@ -6,6 +6,12 @@
 #include "io_test_util.h"
 #include "test_support.h"
 
+// OpenJPEG (under GDCM) leaks 112 bytes when a JPEG 2000 stream is cut short (the truncated-
+// slice test); the leak is in the library, so the sanitizer run is told to ignore it there.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libopenjp2.so\n";
+}
+
 namespace volcast {
 namespace {
 
