@@ -114,6 +114,11 @@ TEST(DicomZip, StackAndBrokenArchives) {
   VOLCAST_REQUIRE_DATASET(zip, "vtk-data/DICOM_Stack/data.zip");
   VOLCAST_REQUIRE_FORMAT("dicom");
   TempDir dir;
+  // The folder as shipped (the zip next to its licence and metadata) reads as the series.
+  std::filesystem::create_directories(dir.path() / "stack");
+  std::filesystem::copy_file(zip, dir.path() / "stack" / "data.zip");
+  iotest::writeBytes((dir.path() / "stack" / "LICENSE.txt").string(), "CC BY 3.0");
+  EXPECT_EQ(iotest::load((dir.path() / "stack").string()).dims(), (Dims{512, 512, 3}));
   const std::string bytes = iotest::readBytes(zip);
   iotest::writeBytes(dir.file("cut.zip"), bytes.substr(0, bytes.size() / 2));
   expectBadInput([&] { iotest::load(dir.file("cut.zip")); }, {"cut.zip", "zip"});

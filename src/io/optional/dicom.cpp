@@ -379,6 +379,20 @@ Volume readDicom(const std::string& path, const LoadContext& ctx) {
     if (!onlySeries.empty() && info->series != onlySeries) continue;
     slices.push_back(std::move(*info));
   }
+  if (slices.empty() && onlySeries.empty()) {
+    // A folder holding just a zip of the series (vtk-data's DICOM_Stack ships that way).
+    std::vector<fs::path> zips;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      std::string ext = e.path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      if (e.is_regular_file() && ext == ".zip") zips.push_back(e.path());
+    }
+    if (zips.size() == 1) {
+      LoadContext zipCtx(ctx.options, zips[0].string());
+      zipCtx.maxBytes = ctx.maxBytes;
+      return readDicomZip(MappedFile::open(zips[0].string()), zipCtx);
+    }
+  }
   if (slices.empty()) {
     throwBadInput(path, "DICOM series", "DICOM image files in " + dir.string(), "none");
   }
