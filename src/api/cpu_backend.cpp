@@ -1,8 +1,12 @@
 #include "api/cpu_backend.h"
 
 #include <chrono>
+#include <cstring>
 #include <fstream>
 
+#include "accel/minmax_octree.h"
+#include "accel/opacity_range_table.h"
+#include "accel/worklist_builder.h"
 #include "cpu/cpu_renderer.h"
 #include "model/frame_setup.h"
 #include "volcast/error.h"
@@ -23,9 +27,47 @@ std::string cpuModelName() {
 
 namespace {
 
+using Ms = std::chrono::duration<double, std::milli>;
+
+// The per-TF part of empty-space skipping: rebuilt only when the baked table or the values it
+// is looked up with (mode, window, iso value) change; the octree stays.
+struct RangeTableCache {
+  std::vector<core::Vec4> table;
+  core::Mode mode = core::Mode::Dvr;
+  float windowLo = 0, windowInvWidth = 0, iso = 0;
+  accel::OpacityRangeTable ranges;
+  bool valid = false;
+
+  const accel::OpacityRangeTable& get(const std::vector<core::Vec4>& baked,
+                                      const core::MarchParams& m) {
+    const bool same = valid && mode == m.mode && windowLo == m.windowLo &&
+                      windowInvWidth == m.windowInvWidth && iso == m.isoValue &&
+                      table.size() == baked.size() &&
+                      std::memcmp(table.data(), baked.data(), baked.size() * sizeof(core::Vec4)) ==
+                          0;
+    if (!same) {
+      ranges = accel::OpacityRangeTable::build(baked.data(), int(baked.size()), m);
+      table = baked;
+      mode = m.mode;
+      windowLo = m.windowLo;
+      windowInvWidth = m.windowInvWidth;
+      iso = m.isoValue;
+      valid = true;
+    }
+    return ranges;
+  }
+};
+
 class CpuRenderer final : public Renderer {
  public:
-  void setVolume(std::shared_ptr<const Volume> volume) override { volume_ = std::move(volume); }
+  // The octree depends on the voxels only: built once here, reused for every frame and TF.
+  void setVolume(std::shared_ptr<const Volume> volume) override {
+    volume_ = std::move(volume);
+    octree_ = accel::MinMaxOctree();
+    ranges_.valid = false;
+    if (volume_ && !volume_->empty()) octree_ = accel::MinMaxOctree::build(*volume_);
+    builder_ = std::make_unique<accel::WorklistBuilder>(octree_);
+  }
 
   Image render(const Camera& camera, const TransferFunction& tf, const RenderOptions& options,
                RenderStats* stats) override {
@@ -33,23 +75,33 @@ class CpuRenderer final : public Renderer {
     const auto start = std::chrono::steady_clock::now();
     const core::FrameParams frame = makeFrameParams(*volume_, camera, tf, options);
     const std::vector<core::Vec4> table = bakeTransferTable(tf, options);
-    if (options.ess != EssMode::None) {
-      throw Error(ErrorKind::Usage, "--ess " + std::string(toString(options.ess)) +
-                                        ": empty-space skipping is not built into this renderer");
-    }
     Image image(options.width, options.height);
+    const auto s1 = std::chrono::steady_clock::now();
+    accel::WorklistBuildStats built;
+    core::WorklistView view;
+    const bool skip = options.ess != EssMode::None;
+    if (skip) {
+      accel::WorklistBuildOptions wo;
+      wo.mode = options.ess;
+      wo.threads = options.threads;
+      built = builder_->build(frame, ranges_.get(table, frame.march), 0, frame.tiles.tileCount(),
+                              wo, worklist_);
+      view = worklist_.view();
+    }
     const auto s2 = std::chrono::steady_clock::now();
-    const cpu::CpuFrameResult r = cpu::renderFrame(*volume_, frame, table.data(), int(table.size()),
-                                                   nullptr, image.data(), options.threads);
+    const cpu::CpuFrameResult r =
+        cpu::renderFrame(*volume_, frame, table.data(), int(table.size()), skip ? &view : nullptr,
+                         image.data(), options.threads);
     const auto end = std::chrono::steady_clock::now();
     if (stats) {
-      using Ms = std::chrono::duration<double, std::milli>;
       stats->totalMs = Ms(end - start).count();
-      stats->stage1Ms = Ms(s2 - start).count();
+      stats->stage1Ms = Ms(s2 - s1).count();
       stats->stage2Ms = Ms(end - s2).count();
       stats->samples = r.samples;
       stats->rays = r.rays;
-      stats->skippedFraction = 0;
+      // Estimated on each region's centre ray: the share of its length inside the volume that
+      // the work lists leave out (independent of early termination; 0 without skipping).
+      stats->skippedFraction = skip ? built.skippedEstimate() : 0.0;
       stats->backend = "cpu";
       stats->device = deviceName();
       stats->threads = r.threads;
@@ -65,6 +117,10 @@ class CpuRenderer final : public Renderer {
 
  private:
   std::shared_ptr<const Volume> volume_;
+  accel::MinMaxOctree octree_;
+  std::unique_ptr<accel::WorklistBuilder> builder_;
+  RangeTableCache ranges_;
+  accel::Worklist worklist_;
   mutable std::string device_;
 };
 

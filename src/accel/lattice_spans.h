@@ -1,0 +1,83 @@
+// Work-list segments while stage 1 builds them: closed ranges [m0, m1] of the base lattice
+// t = m * dt (integers, so merging never suffers rounding). Every operation here only grows the
+// covered set of t, so conservativeness survives snapping, merging and capping.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/worklist.h"
+
+namespace volcast::accel {
+
+struct LatticeSpan {
+  int m0;
+  int m1;
+};
+
+// [t0, t1] (already padded by the caller as the mode needs) snapped outward to the base lattice,
+// after a margin of many ulps: a sample the renderer computes at t >= t0 must not be lost to the
+// rounding of t0 = m0 * dt or of its own lattice index ceil((t0 - tBase) / dt).
+inline LatticeSpan snapOutward(float t0, float t1, float dt) {
+  const double a = t0, b = t1;
+  const double margin = 2e-6 * std::max(std::fabs(a), std::fabs(b)) + 1e-4 * double(dt);
+  constexpr double kLimit = 1 << 30;
+  const double m0 = std::clamp(std::floor((a - margin) / dt), -kLimit, kLimit);
+  const double m1 = std::clamp(std::ceil((b + margin) / dt), -kLimit, kLimit);
+  return LatticeSpan{int(m0), int(m1)};
+}
+
+// Sorts (the input is nearly sorted: insertion sort) and merges spans that overlap or touch
+// (no base-lattice point between them; with jitter this adds at most one sample per merge).
+inline void coalesce(std::vector<LatticeSpan>& s) {
+  for (size_t i = 1; i < s.size(); ++i) {
+    const LatticeSpan v = s[i];
+    size_t j = i;
+    while (j > 0 && s[j - 1].m0 > v.m0) {
+      s[j] = s[j - 1];
+      --j;
+    }
+    s[j] = v;
+  }
+  size_t out = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (out > 0 && int64_t(s[i].m0) <= int64_t(s[out - 1].m1) + 1) {
+      s[out - 1].m1 = std::max(s[out - 1].m1, s[i].m1);
+    } else {
+      s[out++] = s[i];
+    }
+  }
+  s.resize(out);
+}
+
+// Merges the smallest gaps (ties: the earliest) of a coalesced list until at most cap spans
+// remain. gapOrder is scratch.
+inline void capSpans(std::vector<LatticeSpan>& s, int cap, std::vector<int>& gapOrder) {
+  if (cap < 1 || int(s.size()) <= cap) return;
+  const int gaps = int(s.size()) - 1, merges = int(s.size()) - cap;
+  gapOrder.resize(size_t(gaps));
+  for (int i = 0; i < gaps; ++i) gapOrder[size_t(i)] = i;
+  auto gapLess = [&](int a, int b) {
+    const int64_t ga = int64_t(s[size_t(a) + 1].m0) - s[size_t(a)].m1;
+    const int64_t gb = int64_t(s[size_t(b) + 1].m0) - s[size_t(b)].m1;
+    return ga != gb ? ga < gb : a < b;
+  };
+  std::nth_element(gapOrder.begin(), gapOrder.begin() + (merges - 1), gapOrder.end(), gapLess);
+  // The gaps to close, in list order; then one sweep.
+  std::sort(gapOrder.begin(), gapOrder.begin() + merges);
+  size_t out = 0;
+  int next = 0;
+  for (int i = 0; i < int(s.size()); ++i) {
+    if (next < merges && gapOrder[size_t(next)] == i - 1) {
+      s[out - 1].m1 = s[size_t(i)].m1;
+      ++next;
+    } else {
+      s[out++] = s[size_t(i)];
+    }
+  }
+  s.resize(out);
+}
+
+}  // namespace volcast::accel
