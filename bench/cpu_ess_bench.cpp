@@ -193,9 +193,12 @@ std::vector<Dataset> loadDatasets(const Args& a) {
     }
   };
   const std::string dir = a.data + "/";
-  add("sparse-blobs-256", "sparse", [] { return testing::sparseBlobs(256, 10, 7); }, "ct-bone");
-  add("shepp-logan-256", "dense", [] { return testing::sheppLogan(256); }, "ct-soft-bone");
-  add("nucleon-41", "dense",
+  add(
+      "sparse-blobs-256", "sparse", [] { return testing::sparseBlobs(256, 10, 7); }, "ct-bone");
+  add(
+      "shepp-logan-256", "dense", [] { return testing::sheppLogan(256); }, "ct-soft-bone");
+  add(
+      "nucleon-41", "dense",
       [&] {
         RawParams p;
         p.dims = {41, 41, 41};
@@ -208,9 +211,11 @@ std::vector<Dataset> loadDatasets(const Args& a) {
   if (!a.quick) {
     LoadOptions lo;
     lo.progress = false;
-    add("AVM", "sparse",
+    add(
+        "AVM", "sparse",
         [&] { return loadVolume(dir + "VolumeRenderingData/Prism/AVM.nii.gz", lo); }, "ct-bone");
-    add("bonsai", "dense",
+    add(
+        "bonsai", "dense",
         [&] { return loadVolume(dir + "VolumeRenderingData/OpenSciVis/bonsai.nii.gz", lo); },
         "ct-soft-bone");
   }
@@ -230,10 +235,9 @@ void benchDatasets(const Args& a) {
   std::ostringstream js;
   js << "[";
   bool first = true;
-  std::printf(
-      "%-18s %-13s %9s %9s %9s %11s %11s %9s %9s %8s %8s %9s %9s\n", "dataset", "ess", "stage1",
-      "stage2", "total", "rays/s/thr1", "rays/s/thr2", "seg/reg", "max seg", "skip", "skipEst",
-      "PSNR", "maxdiff");
+  std::printf("%-18s %-13s %9s %9s %9s %11s %11s %9s %9s %8s %8s %9s %9s\n", "dataset", "ess",
+              "stage1", "stage2", "total", "rays/s/thr1", "rays/s/thr2", "seg/reg", "max seg",
+              "skip", "skipEst", "PSNR", "maxdiff");
   for (const Dataset& d : sets) {
     const Camera cam = Camera::orbit(*d.volume, d.azimuth, d.elevation);
     RenderOptions o;
@@ -261,7 +265,8 @@ void benchDatasets(const Args& a) {
       if (ess != EssMode::None) {
         const core::FrameParams f = makeFrameParams(*d.volume, cam, d.tf, o);
         const auto table = bakeTransferTable(d.tf, o);
-        const auto ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march);
+        const auto ranges =
+            accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march);
         accel::WorklistBuilder builder(tree);
         accel::Worklist wl;
         for (int threads : {1, 2}) {
@@ -295,21 +300,19 @@ void benchDatasets(const Args& a) {
                   median(tot), rate[0], rate[1], segPerRegion, maxSeg, skip, skipEst, diff.psnr,
                   diff.maxAbs);
       const Dims dims = d.volume->dims();
-      js << (first ? "" : ",") << "\n    {\"dataset\": \"" << d.name << "\", \"kind\": \""
-         << d.kind << "\", \"dims\": [" << dims.x << ", " << dims.y << ", " << dims.z
-         << "], \"type\": \"" << toString(d.volume->type()) << "\", \"tf\": \"" << d.tf.name()
-         << "\", \"ess\": \"" << toString(ess) << "\", \"image\": " << a.size
-         << ", \"stage1_ms\": " << median(s1) << ", \"stage2_ms\": " << median(s2)
-         << ", \"total_ms\": " << median(tot) << ", \"samples\": " << fr.stats.samples
-         << ", \"rays_per_s_per_thread_1\": " << rate[0]
+      js << (first ? "" : ",") << "\n    {\"dataset\": \"" << d.name << "\", \"kind\": \"" << d.kind
+         << "\", \"dims\": [" << dims.x << ", " << dims.y << ", " << dims.z << "], \"type\": \""
+         << toString(d.volume->type()) << "\", \"tf\": \"" << d.tf.name() << "\", \"ess\": \""
+         << toString(ess) << "\", \"image\": " << a.size << ", \"stage1_ms\": " << median(s1)
+         << ", \"stage2_ms\": " << median(s2) << ", \"total_ms\": " << median(tot)
+         << ", \"samples\": " << fr.stats.samples << ", \"rays_per_s_per_thread_1\": " << rate[0]
          << ", \"rays_per_s_per_thread_2\": " << rate[1]
          << ", \"segments_per_region\": " << segPerRegion
          << ", \"max_segments_in_region\": " << maxSeg << ", \"skipped_fraction\": " << skip
          << ", \"skipped_estimate\": " << skipEst << ", \"psnr_vs_none\": "
          << (std::isinf(diff.psnr) ? std::string("null") : std::to_string(diff.psnr))
-         << ", \"max_abs_vs_none\": " << diff.maxAbs << ", \"differing_pixels\": "
-         << diff.differing << ", \"diff_png\": \"" << diffPng << "\", \"threads\": "
-         << fr.stats.threads << "}";
+         << ", \"max_abs_vs_none\": " << diff.maxAbs << ", \"differing_pixels\": " << diff.differing
+         << ", \"diff_png\": \"" << diffPng << "\", \"threads\": " << fr.stats.threads << "}";
       first = false;
     }
   }
@@ -326,8 +329,9 @@ int run(int argc, char** argv) {
   std::printf("bench_cpu_ess: %s, %d hardware threads, %s\n", cpu->deviceName().c_str(),
               int(std::thread::hardware_concurrency()), date);
   gJson << "{\n  \"bench\": \"cpu_ess\",\n  \"cpu\": \"" << cpu->deviceName()
-        << "\",\n  \"hardware_threads\": " << int(std::thread::hardware_concurrency()) << ",\n  \"date\": \"" << date
-        << "\",\n  \"quick\": " << (a.quick ? "true" : "false") << ",\n";
+        << "\",\n  \"hardware_threads\": " << int(std::thread::hardware_concurrency())
+        << ",\n  \"date\": \"" << date << "\",\n  \"quick\": " << (a.quick ? "true" : "false")
+        << ",\n";
   gFirstSection = true;
   benchOctreeBuild(a);
   benchRangeTable();

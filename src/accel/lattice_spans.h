@@ -58,7 +58,8 @@ inline void capSpans(std::vector<LatticeSpan>& s, int cap, std::vector<int>& gap
   if (cap < 1 || int(s.size()) <= cap) return;
   const int gaps = int(s.size()) - 1, merges = int(s.size()) - cap;
   gapOrder.resize(size_t(gaps));
-  for (int i = 0; i < gaps; ++i) gapOrder[size_t(i)] = i;
+  for (int i = 0; i < gaps; ++i)
+    gapOrder[size_t(i)] = i;
   auto gapLess = [&](int a, int b) {
     const int64_t ga = int64_t(s[size_t(a) + 1].m0) - s[size_t(a)].m1;
     const int64_t gb = int64_t(s[size_t(b) + 1].m0) - s[size_t(b)].m1;

@@ -44,7 +44,8 @@ struct ConeDilation {
     const float fy = fmaxf(fabsf(b.lo.y - eye.y), fabsf(b.hi.y - eye.y)) * spacing.y;
     const float fz = fmaxf(fabsf(b.lo.z - eye.z), fabsf(b.hi.z - eye.z)) * spacing.z;
     const float r = spread * sqrtf(fx * fx + fy * fy + fz * fz);
-    return core::make3(r * invSpacing.x + delta, r * invSpacing.y + delta, r * invSpacing.z + delta);
+    return core::make3(r * invSpacing.x + delta, r * invSpacing.y + delta,
+                       r * invSpacing.z + delta);
   }
 };
 

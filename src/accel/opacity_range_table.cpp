@@ -9,8 +9,8 @@ namespace volcast::accel {
 OpacityRangeTable OpacityRangeTable::build(const core::Vec4* table, int size,
                                            const core::MarchParams& march) {
   if (!table || size < 2) {
-    throw Error(ErrorKind::Usage, "opacity range table: table size: expected >= 2, found " +
-                                      std::to_string(size));
+    throw Error(ErrorKind::Usage,
+                "opacity range table: table size: expected >= 2, found " + std::to_string(size));
   }
   OpacityRangeTable t;
   t.mode_ = march.mode;

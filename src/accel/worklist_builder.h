@@ -10,8 +10,9 @@
 //    by the region's beam radius (perspective: spread * distance; orthographic: constant); every
 //    pixel ray of the region that crosses a non-empty leaf does so at a t inside the list, so
 //    the image is identical to rendering without skipping (proof in worklist_builder.cpp).
-// Segments are merged, clipped to the volume box (within one step), snapped outward to the base
-// lattice m * dt, and capped at maxSegmentsPerRegion by merging the smallest gaps.
+// Segments are merged, snapped outward to the base lattice m * dt, clipped to the hull of the
+// region's pixel rays' box intervals (snapped outward too; regions whose pixels all miss the box
+// get no list), and capped at maxSegmentsPerRegion by merging the smallest gaps.
 #pragma once
 
 #include <cstdint>
@@ -26,17 +27,17 @@
 namespace volcast::accel {
 
 struct WorklistBuildOptions {
-  EssMode mode = EssMode::Conservative;  // Corners or Conservative
+  EssMode mode = EssMode::Conservative;                    // Corners or Conservative
   int maxSegmentsPerRegion = core::kMaxSegmentsPerRegion;  // 1 .. kMaxSegmentsPerRegion
   int threads = 0;                                         // 0 = all hardware threads
 };
 
 struct WorklistBuildStats {
-  double ms = 0;              // wall time of build()
-  uint64_t rays = 0;          // octree traversals (corner rays or region centre rays)
-  uint64_t nodesVisited = 0;  // octree nodes popped over all traversals
-  uint64_t regions = 0;       // regions holding pixels
-  uint64_t segments = 0;      // segments written
+  double ms = 0;               // wall time of build()
+  uint64_t rays = 0;           // octree traversals (corner rays or region centre rays)
+  uint64_t nodesVisited = 0;   // octree nodes popped over all traversals
+  uint64_t regions = 0;        // regions holding pixels
+  uint64_t segments = 0;       // segments written
   uint64_t cappedRegions = 0;  // regions whose list was merged down to the cap
   int maxSegmentsInRegion = 0;
   // On each region's centre ray: length inside the volume box, and the part of it inside the
@@ -44,7 +45,9 @@ struct WorklistBuildStats {
   double insideLength = 0;
   double listedLength = 0;
   int threads = 0;
-  double skippedEstimate() const { return insideLength > 0 ? 1.0 - listedLength / insideLength : 0; }
+  double skippedEstimate() const {
+    return insideLength > 0 ? 1.0 - listedLength / insideLength : 0;
+  }
 };
 
 // Host-side owner of one build's lists; view() is what the renderers consume.

@@ -40,11 +40,10 @@ struct RangeTableCache {
 
   const accel::OpacityRangeTable& get(const std::vector<core::Vec4>& baked,
                                       const core::MarchParams& m) {
-    const bool same = valid && mode == m.mode && windowLo == m.windowLo &&
-                      windowInvWidth == m.windowInvWidth && iso == m.isoValue &&
-                      table.size() == baked.size() &&
-                      std::memcmp(table.data(), baked.data(), baked.size() * sizeof(core::Vec4)) ==
-                          0;
+    const bool same =
+        valid && mode == m.mode && windowLo == m.windowLo && windowInvWidth == m.windowInvWidth &&
+        iso == m.isoValue && table.size() == baked.size() &&
+        std::memcmp(table.data(), baked.data(), baked.size() * sizeof(core::Vec4)) == 0;
     if (!same) {
       ranges = accel::OpacityRangeTable::build(baked.data(), int(baked.size()), m);
       table = baked;

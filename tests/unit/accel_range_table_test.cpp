@@ -1,0 +1,178 @@
+// The opacity range table against brute force over the interpolated table lookup the renderer
+// does: never "empty" where a value of the range is visible (DVR: opacity > 0; MIP: visible at or
+// below the range's max; iso: the range holds the iso value), and no looser than one entry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "accel/opacity_range_table.h"
+#include "accel_test_scenes.h"
+#include "model/frame_setup.h"
+#include "volcast/error.h"
+#include "volcast_testing/procedural.h"
+
+namespace volcast {
+namespace {
+
+using accel::NodeRange;
+using accel::OpacityRangeTable;
+
+struct TableSetup {
+  std::vector<core::Vec4> table;
+  core::MarchParams march;
+  OpacityRangeTable ranges;
+
+  core::Vec4 classify(float v) const {
+    return core::lookupTable(table.data(), int(table.size()),
+                             core::normalizeScalar(v, march.windowLo, march.windowInvWidth));
+  }
+  bool visible(float v) const {
+    const core::Vec4 c = classify(v);
+    return march.mode == core::Mode::Mip ? (c.x != 0 || c.y != 0 || c.z != 0 || c.w != 0) : c.w > 0;
+  }
+  float windowHi() const { return march.windowLo + 1.0f / march.windowInvWidth; }
+  // Visibility at a window position s (clamped like the renderer's lookup).
+  bool visibleAtS(float sPos) const {
+    const core::Vec4 c = core::lookupTable(table.data(), int(table.size()), sPos);
+    return march.mode == core::Mode::Mip ? (c.x != 0 || c.y != 0 || c.z != 0 || c.w != 0) : c.w > 0;
+  }
+  float sOf(float v) const {
+    return core::normalizeScalar(v, march.windowLo, march.windowInvWidth);
+  }
+  // Some window position within 1.5 entries of [s(lo), s(hi)] is visible.
+  bool visibleNear(float lo, float hi) const {
+    const float slack = 1.5f / float(table.size() - 1);
+    const float a = std::max(0.0f, sOf(lo) - slack), b = std::min(1.0f, sOf(hi) + slack);
+    for (int i = 0; i <= 4000; ++i) {
+      if (visibleAtS(a + (b - a) * float(i) / 4000.0f)) return true;
+    }
+    return false;
+  }
+};
+
+TableSetup makeSetup(std::mt19937& rng, const Volume& v, RenderMode mode, int tableSize) {
+  RenderOptions o;
+  o.mode = mode;
+  o.tableSize = tableSize;
+  const TransferFunction tf = testing::randomTf(rng, rng() % 2 == 0, v);
+  const ValueRange r = v.valueRange();
+  o.isoValue = float(r.min + (r.max - r.min) * double(rng() % 1000) / 1000.0);
+  TableSetup s;
+  s.table = bakeTransferTable(tf, o);
+  s.march = makeFrameParams(v, Camera::orbit(v, 0, 0), tf, o).march;
+  s.ranges = OpacityRangeTable::build(s.table.data(), tableSize, s.march);
+  return s;
+}
+
+// Values sampled densely over [lo, hi], both ends included.
+template <class F>
+bool anyOf(float lo, float hi, int steps, F&& f) {
+  for (int i = 0; i <= steps; ++i) {
+    if (f(lo + (hi - lo) * float(i) / float(steps))) return true;
+  }
+  return false;
+}
+
+TEST(OpacityRangeTable, MatchesBruteForceForRandomTfsRangesAndModes) {
+  std::mt19937 rng(99);
+  const Volume vol = testing::randomVolume({8, 8, 8}, VoxelType::U16, 4, 0, 65535);
+  int neededSeen = 0, emptySeen = 0, fullSeen = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const RenderMode mode = testing::randomMode(rng);
+    const int sizes[] = {2, 7, 256, 1024};
+    const TableSetup s = makeSetup(rng, vol, mode, sizes[rng() % 4]);
+    const float wlo = s.march.windowLo, whi = s.windowHi(), w = whi - wlo;
+    std::uniform_real_distribution<float> u(wlo - 0.2f * w, whi + 0.2f * w);
+    for (int q = 0; q < 150; ++q) {
+      float lo = u(rng), hi = u(rng);
+      if (lo > hi) std::swap(lo, hi);
+      if (q % 10 == 0) hi = lo;  // single values
+      const NodeRange r{lo, hi};
+      const bool needed = s.ranges.needed(r), full = s.ranges.fullyNeeded(r);
+      neededSeen += needed;
+      emptySeen += !needed;
+      fullSeen += full;
+      SCOPED_TRACE("trial " + std::to_string(trial) + " range " + std::to_string(lo) + ".." +
+                   std::to_string(hi));
+      if (mode == RenderMode::Dvr) {
+        // Conservative: a visible value in the range means "needed".
+        if (anyOf(lo, hi, 400, [&](float v) { return s.visible(v); })) {
+          ASSERT_TRUE(needed);
+        }
+        // Tight: "needed" means a visible value within 1.5 entries of the range.
+        if (needed) {
+          ASSERT_TRUE(s.visibleNear(lo, hi));
+        }
+        if (full) {
+          ASSERT_FALSE(anyOf(lo, hi, 400, [&](float v) { return !s.visible(v); }));
+        }
+      } else if (mode == RenderMode::Mip) {
+        // Not needed: nothing at or below hi is visible (the range can never hold the visible
+        // maximum of a ray).
+        const float below = std::min(lo, wlo - 0.1f * w);
+        if (!needed) {
+          ASSERT_FALSE(anyOf(below, hi, 2000, [&](float v) { return s.visible(v); }));
+        } else {
+          ASSERT_TRUE(s.visibleNear(below, hi));
+        }
+        if (full) {
+          ASSERT_TRUE(s.visibleNear(below, lo));
+        }
+      } else {
+        const float iso = s.march.isoValue;
+        if (lo <= iso && iso <= hi) {
+          ASSERT_TRUE(needed);
+        }
+        const float tol = 1e-4f * std::max(std::fabs(lo), std::fabs(hi)) + 1e-7f;
+        if (iso < lo - tol || iso > hi + tol) {
+          ASSERT_FALSE(needed);
+        }
+        ASSERT_FALSE(full);
+      }
+      // Sub-ranges of a fully needed range are needed.
+      if (full) {
+        for (int k = 0; k < 5; ++k) {
+          std::uniform_real_distribution<float> sub(lo, hi);
+          float a = sub(rng), b = sub(rng);
+          if (a > b) std::swap(a, b);
+          ASSERT_TRUE(s.ranges.needed(NodeRange{a, b}));
+        }
+      }
+    }
+  }
+  // The random cases exercised every answer.
+  EXPECT_GT(neededSeen, 1000);
+  EXPECT_GT(emptySeen, 500);
+  EXPECT_GT(fullSeen, 200);
+}
+
+TEST(OpacityRangeTable, ClearTfIsEmptyEverywhereAndOpaqueTfIsFull) {
+  const Volume vol = testing::randomVolume({4, 4, 4}, VoxelType::U8, 1);
+  RenderOptions o;
+  const TransferFunction clear({{0, 1, 1, 1, 0}, {1, 1, 1, 1, 0}}, std::pair{0.f, 255.f});
+  const TransferFunction solid({{0, 1, 1, 1, 0.5f}, {1, 1, 1, 1, 0.5f}}, std::pair{0.f, 255.f});
+  for (RenderMode mode : {RenderMode::Dvr, RenderMode::Mip}) {
+    o.mode = mode;
+    auto t = bakeTransferTable(clear, o);
+    auto m = makeFrameParams(vol, Camera::orbit(vol, 0, 0), clear, o).march;
+    const auto c = OpacityRangeTable::build(t.data(), int(t.size()), m);
+    EXPECT_FALSE(c.needed({-1e30f, 1e30f}));
+    EXPECT_EQ(c.firstVisible(), int(t.size()));
+    t = bakeTransferTable(solid, o);
+    const auto s = OpacityRangeTable::build(t.data(), int(t.size()), m);
+    EXPECT_TRUE(s.fullyNeeded({0.3f, 0.4f}));
+    EXPECT_TRUE(s.needed({-5.0f, -4.0f}));  // below the window clamps to entry 0, visible
+    const float inf = std::numeric_limits<float>::infinity();
+    EXPECT_TRUE(s.needed({-inf, inf}));  // leaves holding NaN
+  }
+}
+
+TEST(OpacityRangeTable, RefusesATooSmallTable) {
+  core::Vec4 one{};
+  EXPECT_THROW(OpacityRangeTable::build(&one, 1, core::MarchParams{}), Error);
+}
+
+}  // namespace
+}  // namespace volcast
