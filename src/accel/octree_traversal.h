@@ -34,15 +34,21 @@ struct ConstantDilation {
 // spread * (farthest corner distance) per axis (converted to index units) catches every beam ray
 // that crosses it.
 struct ConeDilation {
+  static float farther(float a, float b) noexcept {
+    a = a < 0 ? -a : a;
+    b = b < 0 ? -b : b;
+    return a > b ? a : b;
+  }
   core::Vec3 eye;         // index space
   core::Vec3 spacing;     // world units per index unit, per axis
   core::Vec3 invSpacing;  // index units per world unit
   float spread = 0;       // max |d_ray - d_centre| over the beam (unit world directions)
   float delta = 0;        // rounding allowance, index units
   core::Vec3 operator()(const core::Aabb& b) const noexcept {
-    const float fx = fmaxf(fabsf(b.lo.x - eye.x), fabsf(b.hi.x - eye.x)) * spacing.x;
-    const float fy = fmaxf(fabsf(b.lo.y - eye.y), fabsf(b.hi.y - eye.y)) * spacing.y;
-    const float fz = fmaxf(fabsf(b.lo.z - eye.z), fabsf(b.hi.z - eye.z)) * spacing.z;
+    // Farthest corner: per axis the farther face (the squared distance is a sum over axes).
+    const float fx = farther(b.lo.x - eye.x, b.hi.x - eye.x) * spacing.x;
+    const float fy = farther(b.lo.y - eye.y, b.hi.y - eye.y) * spacing.y;
+    const float fz = farther(b.lo.z - eye.z, b.hi.z - eye.z) * spacing.z;
     const float r = spread * sqrtf(fx * fx + fy * fy + fz * fz);
     return core::make3(r * invSpacing.x + delta, r * invSpacing.y + delta,
                        r * invSpacing.z + delta);
@@ -76,42 +82,62 @@ inline bool slabInterval(const IndexRay& r, const float inv[3], core::Vec3 lo, c
 }
 
 // Calls emit(t0, t1) per needed leaf (or fully needed node) crossed, front to back (intervals
-// of dilated neighbours may overlap and come slightly out of order; callers sort). Returns the
-// number of nodes visited.
+// of dilated neighbours may overlap and come slightly out of order; callers sort). Children are
+// tested before they are pushed, and the children of a level-1 node (leaves) are emitted without
+// touching the stack. Returns the number of nodes tested.
 template <class Dilation, class Emit>
 int traverseOctree(const MinMaxOctree& tree, const OpacityRangeTable& table, const IndexRay& ray,
                    float tMin, float tMax, const Dilation& dilation, Emit&& emit) {
   struct Entry {
     int level, x, y, z;
+    float t0, t1;
+    bool whole;  // a leaf, or every leaf below is needed: emit without descending
   };
   Entry stack[8 * MinMaxOctree::kMaxLevels];
   int top = 0;
   const float inv[3] = {1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z};
   const int mask = (ray.dir.x < 0 ? 1 : 0) | (ray.dir.y < 0 ? 2 : 0) | (ray.dir.z < 0 ? 4 : 0);
-  stack[top++] = Entry{tree.levelCount() - 1, 0, 0, 0};
   int visited = 0;
+  auto test = [&](int level, int x, int y, int z, Entry& out) {
+    ++visited;
+    const NodeRange range = tree.range(level, x, y, z);
+    if (!table.needed(range)) return false;
+    const core::Aabb box = tree.nodeBox(level, x, y, z);
+    const core::Vec3 g = dilation(box);
+    if (!slabInterval(ray, inv, box.lo - g, box.hi + g, tMin, tMax, out.t0, out.t1)) return false;
+    out.level = level;
+    out.x = x;
+    out.y = y;
+    out.z = z;
+    out.whole = level == 0 || table.fullyNeeded(range);
+    return true;
+  };
+  if (!test(tree.levelCount() - 1, 0, 0, 0, stack[0])) return visited;
+  top = 1;
   while (top > 0) {
     const Entry e = stack[--top];
-    ++visited;
-    const NodeRange range = tree.range(e.level, e.x, e.y, e.z);
-    if (!table.needed(range)) continue;
-    const core::Aabb box = tree.nodeBox(e.level, e.x, e.y, e.z);
-    const core::Vec3 g = dilation(box);
-    float t0, t1;
-    if (!slabInterval(ray, inv, box.lo - g, box.hi + g, tMin, tMax, t0, t1)) continue;
-    if (e.level == 0 || table.fullyNeeded(range)) {
-      emit(t0, t1);
+    if (e.whole) {
+      emit(e.t0, e.t1);
       continue;
     }
     // Children in front-to-back order: near half first on every axis (octant index ^ mask
-    // ascending), pushed in reverse so the nearest pops first.
+    // ascending).
     const int cl = e.level - 1;
     const core::Int3 cd = tree.levelDims(cl);
-    for (int c = 7; c >= 0; --c) {
+    Entry kids[8];
+    int n = 0;
+    for (int c = 0; c < 8; ++c) {
       const int oct = c ^ mask;
       const int cx = 2 * e.x + (oct & 1), cy = 2 * e.y + ((oct >> 1) & 1),
                 cz = 2 * e.z + ((oct >> 2) & 1);
-      if (cx < cd.x && cy < cd.y && cz < cd.z) stack[top++] = Entry{cl, cx, cy, cz};
+      if (cx < cd.x && cy < cd.y && cz < cd.z && test(cl, cx, cy, cz, kids[n])) ++n;
+    }
+    if (cl == 0) {
+      for (int i = 0; i < n; ++i)
+        emit(kids[i].t0, kids[i].t1);
+    } else {
+      for (int i = n - 1; i >= 0; --i)
+        stack[top++] = kids[i];  // nearest on top
     }
   }
   return visited;
