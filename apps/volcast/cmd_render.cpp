@@ -18,7 +18,7 @@ struct RenderArgs {
   std::string output = "volcast.png";
   std::string tf = "ct-soft-bone";
   std::string window, size = "512x512", camera = "30,20", background, light;
-  std::string mode = "dvr", backend = "auto", ess = "none";
+  std::string mode = "dvr", backend = "auto", ess = "conservative";
   double iso = std::numeric_limits<double>::quiet_NaN();
   float step = 0.5f, termination = 0.99f, fov = 30.0f;
   int threads = 0, bits = 8, k = 4;
@@ -137,7 +137,11 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--backend", args->backend, "cpu | cuda | auto")->capture_default_str();
   cmd->add_option("--threads", args->threads, "CPU threads (0 = all)")->capture_default_str();
   cmd->add_flag("--jitter", args->jitter, "Jitter ray starts per pixel (against wood-grain)");
-  cmd->add_option("--ess", args->ess, "Empty-space skipping: none | corners | conservative")
+  cmd->add_option("--ess", args->ess,
+                  "Empty-space skipping from a min-max octree: conservative (default: the image "
+                  "of none, bit for bit, with the empty space skipped), corners (the seed's "
+                  "approximation: each k x k region takes the union of its 4 corner rays' "
+                  "segments; may miss thin features) or none")
       ->capture_default_str();
   cmd->add_option("--k", args->k, "Region size k: work lists per k x k pixels")
       ->capture_default_str();
