@@ -123,32 +123,6 @@ void measureCoverage(const core::FrameParams& f, const core::Ray& centre,
   }
 }
 
-// The lattice range that holds every pixel ray's box interval of the region ([1, 0] when no
-// pixel ray of the region meets the box). The renderer clips each pixel to its own interval, so
-// clipping the region's list to this hull loses no sample.
-LatticeSpan regionHull(const core::FrameParams& f, core::PixelRect p) {
-  float t0 = kFar, t1 = -kFar;
-  for (int y = p.y0; y < p.y1; ++y) {
-    for (int x = p.x0; x < p.x1; ++x) {
-      const core::PixelRay r = core::setupPixelRay(f, x, y);
-      if (core::isEmpty(r.box)) continue;
-      t0 = std::min(t0, r.box.t0);
-      t1 = std::max(t1, r.box.t1);
-    }
-  }
-  if (t0 > t1) return LatticeSpan{1, 0};
-  return snapOutward(t0, t1, f.march.dt);
-}
-
-void clipSpans(std::vector<LatticeSpan>& s, LatticeSpan hull) {
-  size_t out = 0;
-  for (const LatticeSpan& v : s) {
-    const LatticeSpan c{std::max(v.m0, hull.m0), std::min(v.m1, hull.m1)};
-    if (c.m0 <= c.m1) s[out++] = c;
-  }
-  s.resize(out);
-}
-
 core::Ray regionCentreRay(const core::FrameParams& f, core::PixelRect p) {
   return core::generateRay(f.camera, 0.5f * float(p.x0 + p.x1), 0.5f * float(p.y0 + p.y1));
 }
@@ -273,8 +247,6 @@ WorklistBuildStats WorklistBuilder::build(const core::FrameParams& f,
       const core::PixelRect p = g.regionPixels(firstRegion + r);
       if (p.empty()) continue;
       ++nonEmpty;
-      const LatticeSpan hull = regionHull(f, p);
-      if (hull.m0 > hull.m1) continue;  // no pixel ray of the region meets the volume
       const core::Ray centre = regionCentreRay(f, p);
       if (o.mode == EssMode::Conservative) {
         visited += uint64_t(traceRegionBeam(tree, table, f, p, centre, pad, spans));
@@ -293,7 +265,6 @@ WorklistBuildStats WorklistBuilder::build(const core::FrameParams& f,
                   [](LatticeSpan a, LatticeSpan b) { return a.m0 < b.m0; });
         coalesce(spans);
       }
-      clipSpans(spans, hull);
       if (int(spans.size()) > cap) {
         capSpans(spans, cap, gapScratch);
         ++capped;

@@ -10,9 +10,11 @@
 //    by the region's beam radius (perspective: spread * distance; orthographic: constant); every
 //    pixel ray of the region that crosses a non-empty leaf does so at a t inside the list, so
 //    the image is identical to rendering without skipping (proof in worklist_builder.cpp).
-// Segments are merged, snapped outward to the base lattice m * dt, clipped to the hull of the
-// region's pixel rays' box intervals (snapped outward too; regions whose pixels all miss the box
-// get no list), and capped at maxSegmentsPerRegion by merging the smallest gaps.
+// Segments are merged, snapped outward to the base lattice m * dt and capped at
+// maxSegmentsPerRegion by merging the smallest gaps. They lie within the traversing ray's interval
+// of the volume box (corners: the corner ray's; conservative: the centre ray's against the box
+// dilated by the beam radius, which holds every pixel ray's box interval), widened by the
+// snapping (< dt) and, in iso mode, by the dt padding; a region whose rays all miss gets none.
 #pragma once
 
 #include <cstdint>

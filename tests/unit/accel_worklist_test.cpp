@@ -1,6 +1,6 @@
 // Work-list invariants on random rays, cameras, TFs and modes: the flat layout is consistent,
-// lists are sorted, disjoint, capped, on the base lattice and inside the hull of the region's
-// pixel box intervals; conservative lists hold every sample a no-skip render could composite
+// lists are sorted, disjoint, capped, on the base lattice and inside the volume-box intervals of
+// the rays that built them; conservative lists hold every sample a no-skip render could composite
 // (DVR: opacity > 0; MIP: visible; iso: both samples of every crossing pair); corner lists hold
 // every visible sample of the corner rays they are built from.
 #include <gtest/gtest.h>
@@ -73,10 +73,60 @@ struct Checked {
   long crossings = 0;
 };
 
-void checkLayoutAndShape(const Built& b, int cap, Checked& seen) {
+// Where a region's list may lie: the traversing rays' intervals of the volume box, recomputed
+// here from their definitions (corners: the four corner rays; conservative: the centre ray
+// against the box dilated by the beam radius = spread over the corner pixels times the farthest
+// box corner's distance, or the corner-to-centre offset for orthographic views), with 0.05 voxel
+// of rounding allowance.
+core::Interval listHull(const core::FrameParams& f, core::PixelRect p, EssMode mode) {
+  const core::CameraFrame& c = f.camera;
+  auto interval = [&](const core::Ray& w, float rho) {
+    const core::Ray r = core::toIndexSpace(w, f.volumeOrigin, f.invSpacing);
+    const core::Vec3 g = f.invSpacing * rho + core::splat3(0.05f);
+    return core::intersect(r, core::Aabb{f.march.box.lo - g, f.march.box.hi + g}, 0.0f, 3e38f);
+  };
+  core::Interval h{3e38f, -3e38f};
+  auto grow = [&](core::Interval i) {
+    if (core::isEmpty(i)) return;
+    h.t0 = std::min(h.t0, i.t0);
+    h.t1 = std::max(h.t1, i.t1);
+  };
+  if (mode == EssMode::Corners) {
+    for (int y : {p.y0, p.y1}) {
+      for (int x : {p.x0, p.x1})
+        grow(interval(core::generateRay(c, float(x), float(y)), 0.0f));
+    }
+    return h;
+  }
+  const core::Ray centre =
+      core::generateRay(c, 0.5f * float(p.x0 + p.x1), 0.5f * float(p.y0 + p.y1));
+  float rho = 0;
+  for (int y : {p.y0, p.y1 - 1}) {
+    for (int x : {p.x0, p.x1 - 1}) {
+      const core::Ray q = core::pixelRay(c, x, y);
+      if (c.orthographic) {
+        rho = std::max(rho, core::length(q.origin - centre.origin));
+      } else {
+        float far = 0;
+        for (int k = 0; k < 8; ++k) {
+          const core::Vec3 idx =
+              core::make3(k & 1 ? f.march.box.hi.x : 0.0f, k & 2 ? f.march.box.hi.y : 0.0f,
+                          k & 4 ? f.march.box.hi.z : 0.0f);
+          far = std::max(far, core::length(f.volumeOrigin + idx / f.invSpacing - c.eye));
+        }
+        rho = std::max(rho, core::length(q.dir - centre.dir) * far * 1.001f);
+      }
+    }
+  }
+  grow(interval(centre, rho));
+  return h;
+}
+
+void checkLayoutAndShape(const Built& b, EssMode mode, int cap, Checked& seen) {
   const core::FrameParams& f = b.frame;
   const Worklist& wl = b.lists;
   const float dt = f.march.dt;
+  const float pad = f.march.mode == core::Mode::Iso ? dt : 0.0f;
   ASSERT_EQ(wl.regionBegin.front(), 0u);
   ASSERT_EQ(wl.regionBegin.back(), wl.segments.size());
   for (int r = 0; r < wl.regionCount(); ++r) {
@@ -84,17 +134,9 @@ void checkLayoutAndShape(const Built& b, int cap, Checked& seen) {
     ASSERT_LE(s0, s1);
     ASSERT_LE(int(s1 - s0), cap) << "region " << r;
     const core::PixelRect p = f.tiles.regionPixels(wl.firstRegion + r);
-    float hull0 = 3e38f, hull1 = -3e38f;
-    for (int y = p.y0; y < p.y1; ++y) {
-      for (int x = p.x0; x < p.x1; ++x) {
-        const core::PixelRay pr = core::setupPixelRay(f, x, y);
-        if (core::isEmpty(pr.box)) continue;
-        hull0 = std::min(hull0, pr.box.t0);
-        hull1 = std::max(hull1, pr.box.t1);
-      }
-    }
-    if (hull0 > hull1) {
-      ASSERT_EQ(s0, s1) << "region " << r << " sees no volume but has a list";
+    const core::Interval hull = p.empty() ? core::Interval{1, 0} : listHull(f, p, mode);
+    if (core::isEmpty(hull)) {
+      ASSERT_EQ(s0, s1) << "region " << r << ": its rays miss the volume but it has a list";
     }
     for (uint32_t i = s0; i < s1; ++i) {
       const core::RaySegment s = wl.segments[i];
@@ -107,9 +149,9 @@ void checkLayoutAndShape(const Built& b, int cap, Checked& seen) {
         const double m = double(t) / dt;
         ASSERT_NEAR(m, std::round(m), 1e-5 * std::fabs(m) + 1e-4) << "off the base lattice";
       }
-      const float tol = dt * 1.01f + 1e-5f * std::fabs(hull1);
-      ASSERT_GE(s.t0, hull0 - tol) << "starts before every pixel of the region enters the box";
-      ASSERT_LE(s.t1, hull1 + tol) << "ends after every pixel of the region leaves the box";
+      const float tol = dt * 1.01f + pad + 1e-4f * std::fabs(hull.t1);
+      ASSERT_GE(s.t0, hull.t0 - tol) << "region " << r << ": starts before its rays enter the box";
+      ASSERT_LE(s.t1, hull.t1 + tol) << "region " << r << ": ends after its rays leave the box";
     }
   }
 }
@@ -260,7 +302,7 @@ void runRandomScenes(const Volume& v, uint32_t seed, int scenes, Checked& seen) 
       const int cap = caps[rng() % 3];
       SCOPED_TRACE("scene " + std::to_string(i) + ": " + describe(s, mode, cap));
       const Built b = buildLists(v, tree, s.cam, s.tf, s.o, mode, cap);
-      checkLayoutAndShape(b, cap, seen);
+      checkLayoutAndShape(b, mode, cap, seen);
       if (mode == EssMode::Conservative) {
         checkConservative(v, b, seen);
       } else if (!s.o.jitter && cap == core::kMaxSegmentsPerRegion) {
@@ -317,7 +359,7 @@ TEST(Worklist, GrazingRaysAlongTheFacesAreCovered) {
       for (const Camera& cam :
            {testing::grazingOrthoCamera(w), testing::grazingPerspectiveCamera(w)}) {
         const Built b = buildLists(w, tree, cam, tf, o, EssMode::Conservative, 32);
-        checkLayoutAndShape(b, 32, seen);
+        checkLayoutAndShape(b, EssMode::Conservative, 32, seen);
         checkConservative(w, b, seen);
       }
     }
