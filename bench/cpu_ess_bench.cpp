@@ -265,8 +265,8 @@ void benchDatasets(const Args& a) {
       if (ess != EssMode::None) {
         const core::FrameParams f = makeFrameParams(*d.volume, cam, d.tf, o);
         const auto table = bakeTransferTable(d.tf, o);
-        const auto ranges =
-            accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march);
+        const auto ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()),
+                                                            f.march, tree.finiteMagnitude());
         accel::WorklistBuilder builder(tree);
         accel::Worklist wl;
         for (int threads : {1, 2}) {

@@ -145,6 +145,14 @@ MinMaxOctree MinMaxOctree::build(const Volume& volume, int leafSize, int threads
       buildLeaves<float>(volume, t.dims_, leafSize, t.levelDims_[0], leaves, n);
       break;
   }
+  float magnitude = 0;
+  const size_t leafCount = size_t(t.levelDims_[0].x) * t.levelDims_[0].y * t.levelDims_[0].z;
+  for (size_t i = 0; i < leafCount; ++i) {
+    for (float v : {leaves[i].lo, leaves[i].hi}) {
+      if (std::isfinite(v)) magnitude = std::max(magnitude, std::fabs(v));
+    }
+  }
+  t.magnitude_ = magnitude;
   for (int l = 1; l < t.levels_; ++l) {
     buildParentLevel(t.nodes_.data() + t.levelOffset_[l - 1], t.levelDims_[l - 1],
                      t.nodes_.data() + t.levelOffset_[l], t.levelDims_[l], n);

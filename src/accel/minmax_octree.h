@@ -60,6 +60,9 @@ class MinMaxOctree {
                                   float(clampHi(z, s, dims_.z)))};
   }
 
+  // The largest finite |value| of any leaf range (sizes the rounding allowance of range tests).
+  float finiteMagnitude() const noexcept { return magnitude_; }
+
   size_t nodeCount() const noexcept { return nodes_.size(); }
   size_t memoryBytes() const noexcept { return nodes_.size() * sizeof(NodeRange); }
   double buildMs() const noexcept { return buildMs_; }
@@ -77,6 +80,7 @@ class MinMaxOctree {
   size_t levelOffset_[kMaxLevels] = {};
   std::vector<NodeRange> nodes_;
   double buildMs_ = 0;
+  float magnitude_ = 0;
 };
 
 }  // namespace volcast::accel

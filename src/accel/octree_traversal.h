@@ -24,8 +24,10 @@ struct IndexRay {
 
 // The same dilation for every node (exact rays, orthographic beams).
 struct ConstantDilation {
+  static constexpr bool kConstant = true;
   core::Vec3 d;
   core::Vec3 operator()(const core::Aabb&) const noexcept { return d; }
+  float axis(int a) const noexcept { return a == 0 ? d.x : (a == 1 ? d.y : d.z); }
 };
 
 // A perspective beam around a centre ray from the eye: every ray of the beam is, at parameter
@@ -34,6 +36,7 @@ struct ConstantDilation {
 // spread * (farthest corner distance) per axis (converted to index units) catches every beam ray
 // that crosses it.
 struct ConeDilation {
+  static constexpr bool kConstant = false;
   static float farther(float a, float b) noexcept {
     a = a < 0 ? -a : a;
     b = b < 0 ? -b : b;
@@ -53,6 +56,16 @@ struct ConeDilation {
     return core::make3(r * invSpacing.x + delta, r * invSpacing.y + delta,
                        r * invSpacing.z + delta);
   }
+  // The same in parts, for a traversal that shares them between siblings: the squared world
+  // distance to the farther face of [lo, hi] on one axis, and the dilation of an axis given the
+  // sum of the three.
+  float farSquared(int a, float lo, float hi) const noexcept {
+    const float e = a == 0 ? eye.x : (a == 1 ? eye.y : eye.z);
+    const float s = a == 0 ? spacing.x : (a == 1 ? spacing.y : spacing.z);
+    const float f = farther(lo - e, hi - e) * s;
+    return f * f;
+  }
+  float radius(float farSquaredSum) const noexcept { return spread * sqrtf(farSquaredSum); }
 };
 
 // Slab test against [lo, hi] within [tMin, tMax]. A zero direction component constrains nothing
@@ -82,63 +95,154 @@ inline bool slabInterval(const IndexRay& r, const float inv[3], core::Vec3 lo, c
 }
 
 // Calls emit(t0, t1) per needed leaf (or fully needed node) crossed, front to back (intervals
-// of dilated neighbours may overlap and come slightly out of order; callers sort). Children are
-// tested before they are pushed, and the children of a level-1 node (leaves) are emitted without
-// touching the stack. Returns the number of nodes tested.
+// of dilated neighbours may overlap and come slightly out of order; callers sort). A node's
+// children are tested together: the slab parameters of the three planes per axis that bound
+// them are computed once per parent, each child then costs its range test, its dilation and six
+// min/max. The children of a level-1 node (leaves) are emitted without touching the stack.
+// Returns the number of nodes tested.
 template <class Dilation, class Emit>
 int traverseOctree(const MinMaxOctree& tree, const OpacityRangeTable& table, const IndexRay& ray,
                    float tMin, float tMax, const Dilation& dilation, Emit&& emit) {
   struct Entry {
-    int level, x, y, z;
+    int level, c[3];
     float t0, t1;
     bool whole;  // a leaf, or every leaf below is needed: emit without descending
   };
+  const float o[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
+  const float d[3] = {ray.dir.x, ray.dir.y, ray.dir.z};
+  float inv[3], absInv[3];
+  bool flat[3];  // direction component 0: the axis constrains by position, not by t
+  for (int a = 0; a < 3; ++a) {
+    flat[a] = d[a] == 0.0f;
+    inv[a] = flat[a] ? 0.0f : 1.0f / d[a];
+    absInv[a] = inv[a] < 0 ? -inv[a] : inv[a];
+  }
+  const int mask = (d[0] < 0 ? 1 : 0) | (d[1] < 0 ? 2 : 0) | (d[2] < 0 ? 4 : 0);
+  const core::Int3 nd = tree.volumeDims();
+  const float last[3] = {float(nd.x - 1), float(nd.y - 1), float(nd.z - 1)};
+
   Entry stack[8 * MinMaxOctree::kMaxLevels];
   int top = 0;
-  const float inv[3] = {1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z};
-  const int mask = (ray.dir.x < 0 ? 1 : 0) | (ray.dir.y < 0 ? 2 : 0) | (ray.dir.z < 0 ? 4 : 0);
-  int visited = 0;
-  auto test = [&](int level, int x, int y, int z, Entry& out) {
-    ++visited;
-    const NodeRange range = tree.range(level, x, y, z);
-    if (!table.needed(range)) return false;
-    const core::Aabb box = tree.nodeBox(level, x, y, z);
+  int visited = 1;
+  {
+    const int level = tree.levelCount() - 1;
+    const NodeRange range = tree.rootRange();
+    if (!table.needed(range)) return visited;
+    const core::Aabb box = tree.nodeBox(level, 0, 0, 0);
     const core::Vec3 g = dilation(box);
-    if (!slabInterval(ray, inv, box.lo - g, box.hi + g, tMin, tMax, out.t0, out.t1)) return false;
-    out.level = level;
-    out.x = x;
-    out.y = y;
-    out.z = z;
-    out.whole = level == 0 || table.fullyNeeded(range);
-    return true;
-  };
-  if (!test(tree.levelCount() - 1, 0, 0, 0, stack[0])) return visited;
-  top = 1;
+    Entry& root = stack[0];
+    const float full[3] = {1.0f / d[0], 1.0f / d[1], 1.0f / d[2]};
+    if (!slabInterval(ray, full, box.lo - g, box.hi + g, tMin, tMax, root.t0, root.t1)) {
+      return visited;
+    }
+    root.level = level;
+    root.c[0] = root.c[1] = root.c[2] = 0;
+    root.whole = level == 0 || table.fullyNeeded(range);
+    top = 1;
+  }
+  const int hmask[3] = {mask & 1, (mask >> 1) & 1, (mask >> 2) & 1};
+  const float inf = 3.0e38f;
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.whole) {
       emit(e.t0, e.t1);
       continue;
     }
-    // Children in front-to-back order: near half first on every axis (octant index ^ mask
-    // ascending).
     const int cl = e.level - 1;
     const core::Int3 cd = tree.levelDims(cl);
+    const int cdim[3] = {cd.x, cd.y, cd.z};
+    const float side = float(tree.nodeSide(cl));
+    // Per axis and half h (0 = lower child, 1 = upper): the child's extent [lo, hi], whether it
+    // exists, the undilated slab parameters of its two planes (nearest first; a flat axis
+    // constrains by position only), and what the dilation needs.
+    float lo[3][2], hi[3][2], tNear[3][2], tFar[3][2], enter[3][2], exit[3][2], farSq[3][2];
+    bool exists[3][2], inside[3][2];
+    for (int a = 0; a < 3; ++a) {
+      const float base = float(2 * e.c[a]) * side;
+      lo[a][0] = base;
+      hi[a][0] = lo[a][1] = base + side < last[a] ? base + side : last[a];
+      hi[a][1] = base + 2 * side < last[a] ? base + 2 * side : last[a];
+      exists[a][0] = true;
+      exists[a][1] = 2 * e.c[a] + 1 < cdim[a];
+      for (int h = 0; h < 2; ++h) {
+        if (flat[a]) {
+          tNear[a][h] = -inf;
+          tFar[a][h] = inf;
+        } else {
+          const float ta = (lo[a][h] - o[a]) * inv[a], tb = (hi[a][h] - o[a]) * inv[a];
+          tNear[a][h] = ta < tb ? ta : tb;
+          tFar[a][h] = ta < tb ? tb : ta;
+        }
+        if constexpr (Dilation::kConstant) {
+          const float g = dilation.axis(a);
+          enter[a][h] = tNear[a][h] - g * absInv[a];
+          exit[a][h] = tFar[a][h] + g * absInv[a];
+          inside[a][h] = !flat[a] || (o[a] >= lo[a][h] - g && o[a] <= hi[a][h] + g);
+        } else {
+          farSq[a][h] = dilation.farSquared(a, lo[a][h], hi[a][h]);
+        }
+      }
+    }
+    const NodeRange* ranges = tree.levelData(cl);
     Entry kids[8];
     int n = 0;
-    for (int c = 0; c < 8; ++c) {
-      const int oct = c ^ mask;
-      const int cx = 2 * e.x + (oct & 1), cy = 2 * e.y + ((oct >> 1) & 1),
-                cz = 2 * e.z + ((oct >> 2) & 1);
-      if (cx < cd.x && cy < cd.y && cz < cd.z && test(cl, cx, cy, cz, kids[n])) ++n;
+    // Children in front-to-back order: near half first on every axis (z outermost).
+    for (int jz = 0; jz < 2; ++jz) {
+      const int hz = jz ^ hmask[2];
+      if (!exists[2][hz]) continue;
+      const int cz = 2 * e.c[2] + hz;
+      for (int jy = 0; jy < 2; ++jy) {
+        const int hy = jy ^ hmask[1];
+        if (!exists[1][hy]) continue;
+        const int cy = 2 * e.c[1] + hy;
+        const NodeRange* row = ranges + (size_t(cz) * size_t(cd.y) + size_t(cy)) * size_t(cd.x);
+        for (int jx = 0; jx < 2; ++jx) {
+          const int hx = jx ^ hmask[0];
+          if (!exists[0][hx]) continue;
+          const int cx = 2 * e.c[0] + hx;
+          ++visited;
+          const NodeRange range = row[cx];
+          if (!table.needed(range)) continue;
+          const int hh[3] = {hx, hy, hz};
+          float t0 = e.t0, t1 = e.t1;  // a child's dilated box lies within its parent's
+          bool in = true;
+          if constexpr (Dilation::kConstant) {
+            for (int a = 0; a < 3; ++a) {
+              t0 = enter[a][hh[a]] > t0 ? enter[a][hh[a]] : t0;
+              t1 = exit[a][hh[a]] < t1 ? exit[a][hh[a]] : t1;
+              in = in && inside[a][hh[a]];
+            }
+          } else {
+            const float r = dilation.radius(farSq[0][hx] + farSq[1][hy] + farSq[2][hz]);
+            const float is[3] = {dilation.invSpacing.x, dilation.invSpacing.y,
+                                 dilation.invSpacing.z};
+            for (int a = 0; a < 3; ++a) {
+              const float g = r * is[a] + dilation.delta;
+              const float en = tNear[a][hh[a]] - g * absInv[a];
+              const float ex = tFar[a][hh[a]] + g * absInv[a];
+              t0 = en > t0 ? en : t0;
+              t1 = ex < t1 ? ex : t1;
+              in = in && (!flat[a] || (o[a] >= lo[a][hh[a]] - g && o[a] <= hi[a][hh[a]] + g));
+            }
+          }
+          if (!in || !(t0 <= t1)) continue;
+          if (cl == 0) {
+            emit(t0, t1);  // leaves, already in order
+            continue;
+          }
+          Entry& k = kids[n++];
+          k.level = cl;
+          k.c[0] = cx;
+          k.c[1] = cy;
+          k.c[2] = cz;
+          k.t0 = t0;
+          k.t1 = t1;
+          k.whole = table.fullyNeeded(range);
+        }
+      }
     }
-    if (cl == 0) {
-      for (int i = 0; i < n; ++i)
-        emit(kids[i].t0, kids[i].t1);
-    } else {
-      for (int i = n - 1; i >= 0; --i)
-        stack[top++] = kids[i];  // nearest on top
-    }
+    for (int i = n - 1; i >= 0; --i)
+      stack[top++] = kids[i];  // nearest on top
   }
   return visited;
 }

@@ -1,13 +1,71 @@
 #include "accel/opacity_range_table.h"
 
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
 
 #include "volcast/error.h"
 
 namespace volcast::accel {
 
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kNever = std::numeric_limits<float>::quiet_NaN();  // every comparison is false
+
+// Non-NaN floats in their numeric order, as unsigned keys (-inf lowest, +inf highest).
+uint32_t keyOf(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+float floatOf(uint32_t k) {
+  const uint32_t u = (k & 0x80000000u) ? (k & 0x7fffffffu) : ~k;
+  float f;
+  std::memcpy(&f, &u, 4);
+  return f;
+}
+
+// Smallest float with pred true, for pred false...false true...true over [-inf, +inf]; NaN
+// (never) when pred is false everywhere.
+template <class P>
+float lowestTrue(P pred) {
+  if (pred(-kInf)) return -kInf;
+  if (!pred(kInf)) return kNever;
+  uint32_t lo = keyOf(-kInf), hi = keyOf(kInf);  // pred(lo) false, pred(hi) true
+  while (hi - lo > 1) {
+    const uint32_t mid = lo + (hi - lo) / 2;
+    if (pred(floatOf(mid))) {
+      hi = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  return floatOf(hi);
+}
+
+// Largest float with pred true, for pred true...true false...false; NaN when never true.
+template <class P>
+float highestTrue(P pred) {
+  if (pred(kInf)) return kInf;
+  if (!pred(-kInf)) return kNever;
+  uint32_t lo = keyOf(-kInf), hi = keyOf(kInf);  // pred(lo) true, pred(hi) false
+  while (hi - lo > 1) {
+    const uint32_t mid = lo + (hi - lo) / 2;
+    if (pred(floatOf(mid))) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return floatOf(lo);
+}
+
+}  // namespace
+
 OpacityRangeTable OpacityRangeTable::build(const core::Vec4* table, int size,
-                                           const core::MarchParams& march) {
+                                           const core::MarchParams& march, float valueMagnitude) {
   if (!table || size < 2) {
     throw Error(ErrorKind::Usage,
                 "opacity range table: table size: expected >= 2, found " + std::to_string(size));
@@ -18,9 +76,12 @@ OpacityRangeTable OpacityRangeTable::build(const core::Vec4* table, int size,
   t.windowInvWidth_ = march.windowInvWidth;
   t.iso_ = march.isoValue;
   t.size_ = size;
+  t.eps_ = 1e-5f * (std::isfinite(valueMagnitude) && valueMagnitude > 1.0f ? valueMagnitude : 1.0f);
   t.prefix_.resize(size_t(size) + 1);
   t.firstVisible_ = size;
   t.prefix_[0] = 0;
+  int runs = 0, runBegin = -1, runEnd = -1;
+  bool previous = false;
   for (int i = 0; i < size; ++i) {
     const core::Vec4 e = table[i];
     // DVR composites only samples of opacity > 0; MIP outputs the looked-up RGBA itself, so any
@@ -30,6 +91,49 @@ OpacityRangeTable OpacityRangeTable::build(const core::Vec4* table, int size,
                              : e.w > 0.0f;
     t.prefix_[size_t(i) + 1] = t.prefix_[size_t(i)] + (visible ? 1 : 0);
     if (visible && t.firstVisible_ == size) t.firstVisible_ = i;
+    if (visible && !previous) {
+      ++runs;
+      runBegin = i;
+    }
+    if (visible) runEnd = i;
+    previous = visible;
+  }
+
+  const float eps = t.eps_;
+  auto lowEntry = [&t, eps](float v) { return t.entryLo(v - eps); };
+  auto highEntry = [&t, eps](float v) { return t.entryHi(v + eps); };
+  switch (march.mode) {
+    case core::Mode::Dvr:
+      if (runs > 1) break;  // the prefix count answers
+      t.thresholds_ = true;
+      if (runs == 0) {
+        t.neededLoMax_ = t.neededHiMin_ = t.fullLoMin_ = t.fullHiMax_ = kNever;
+        break;
+      }
+      // Reachable entries [lowEntry(lo), highEntry(hi)] meet the run [runBegin, runEnd] ...
+      t.neededHiMin_ = lowestTrue([&](float v) { return highEntry(v) >= runBegin; });
+      t.neededLoMax_ = highestTrue([&](float v) { return lowEntry(v) <= runEnd; });
+      // ... or lie inside it.
+      t.fullLoMin_ = lowestTrue([&](float v) { return lowEntry(v) >= runBegin; });
+      t.fullHiMax_ = highestTrue([&](float v) { return highEntry(v) <= runEnd; });
+      break;
+    case core::Mode::Mip: {
+      t.thresholds_ = true;
+      const int first = t.firstVisible_;
+      t.neededHiMin_ = lowestTrue([&](float v) { return highEntry(v) >= first; });
+      t.neededLoMax_ = kInf;
+      t.fullLoMin_ = t.neededHiMin_;  // every sub-range's max is at least lo
+      t.fullHiMax_ = kInf;
+      break;
+    }
+    case core::Mode::Iso: {
+      t.thresholds_ = true;
+      const float iso = t.iso_;
+      t.neededLoMax_ = highestTrue([&](float v) { return v - eps <= iso; });
+      t.neededHiMin_ = lowestTrue([&](float v) { return v + eps >= iso; });
+      t.fullLoMin_ = t.fullHiMax_ = kNever;
+      break;
+    }
   }
   return t;
 }

@@ -3,14 +3,19 @@
 //
 // The renderer looks a value v up as x = normalizeScalar(v) * (n - 1), i = min(int(x), n - 2),
 // lerp(table[i], table[i + 1]); a value range therefore reaches the entries
-// [i(lo), i(hi) + 1] (one entry wider than the range, because of the interpolation), and a prefix
-// count over "entry visible" answers for the whole range with two loads. Emptiness per mode:
-//   DVR: some reachable entry has opacity > 0 (samples of zero opacity are never composited);
-//   MIP: the range reaches the lowest visible entry: max over the ray is all MIP keeps, so a node
-//        whose max lies below every visible value can never hold the visible maximum;
-//   iso: lo <= iso <= hi (a crossing needs a value on the surface between two samples).
-// Ranges are widened by a relative 1e-5 first: float trilinear interpolation may leave the exact
-// hull of its eight voxels by a few ulps.
+// [i(lo), i(hi) + 1] (one entry wider than the range, because of the interpolation). Emptiness
+// per mode:
+//   DVR: no reachable entry has opacity > 0 (samples of zero opacity are never composited);
+//   MIP: the range does not reach the lowest visible entry: max over the ray is all MIP keeps, so
+//        a node whose max lies below every visible value can never hold the visible maximum;
+//   iso: iso lies outside [lo, hi] (a crossing needs a value on the surface between samples).
+// Ranges are first widened by epsilon() = 1e-5 * max(1, the volume's largest |value|): float
+// trilinear interpolation may leave the exact hull of its eight voxels by a few ulps of that.
+//
+// Answering: a prefix count over "entry visible" gives any range's answer with two lookups. When
+// the visible entries form one run (or for MIP and iso, always) the answer is monotone in lo and
+// in hi separately, and the table stores the two value thresholds instead (found once per build
+// by bisection over the floats, with the very same entry arithmetic), so a query is two compares.
 #pragma once
 
 #include <cstdint>
@@ -24,56 +29,39 @@ namespace volcast::accel {
 class OpacityRangeTable {
  public:
   OpacityRangeTable() = default;
-  // table: the frame's baked table (size >= 2 entries); march: mode, window and iso value.
-  static OpacityRangeTable build(const core::Vec4* table, int size, const core::MarchParams& march);
+  // table: the frame's baked table (size >= 2 entries); march: mode, window and iso value;
+  // valueMagnitude: the largest finite |value| of the volume in sample units
+  // (MinMaxOctree::finiteMagnitude(); 1 covers every integer voxel type).
+  static OpacityRangeTable build(const core::Vec4* table, int size, const core::MarchParams& march,
+                                 float valueMagnitude = 1.0f);
 
   // Some sample with a value in the range may change the image.
   bool needed(NodeRange r) const noexcept {
-    const NodeRange w = widen(r);
-    switch (mode_) {
-      case core::Mode::Dvr:
-        return visibleBetween(entryLo(w.lo), entryHi(w.hi)) > 0;
-      case core::Mode::Mip:
-        return entryHi(w.hi) >= firstVisible_;
-      case core::Mode::Iso:
-        return w.lo <= iso_ && iso_ <= w.hi;
-    }
-    return true;
+    if (thresholds_) return r.lo <= neededLoMax_ && r.hi >= neededHiMin_;
+    return visibleBetween(entryLo(r.lo - eps_), entryHi(r.hi + eps_)) > 0;
   }
 
   // Every sub-range of the range is needed: a node may be emitted whole, without descending
   // (the union of its leaves' boxes is its box, so nothing is lost).
   bool fullyNeeded(NodeRange r) const noexcept {
-    const NodeRange w = widen(r);
-    switch (mode_) {
-      case core::Mode::Dvr: {
-        const int a = entryLo(w.lo), b = entryHi(w.hi);
-        return visibleBetween(a, b) == b - a + 1;
-      }
-      case core::Mode::Mip:
-        return entryHi(w.lo) >= firstVisible_;
-      case core::Mode::Iso:
-        return false;
-    }
-    return false;
+    if (thresholds_) return r.lo >= fullLoMin_ && r.hi <= fullHiMax_;
+    const int a = entryLo(r.lo - eps_), b = entryHi(r.hi + eps_);
+    return visibleBetween(a, b) == b - a + 1;
   }
 
   core::Mode mode() const noexcept { return mode_; }
   int size() const noexcept { return size_; }
+  float epsilon() const noexcept { return eps_; }
+  bool usesThresholds() const noexcept { return thresholds_; }
   // Index of the first visible table entry (size() when none is visible).
   int firstVisible() const noexcept { return firstVisible_; }
 
-  // First and last table entry a value can reach through the interpolated lookup.
+  // First and last table entry a value can reach through the interpolated lookup (the same
+  // float arithmetic as core::lookupTable after core::normalizeScalar).
   int entryLo(float v) const noexcept { return entryIndex(v); }
   int entryHi(float v) const noexcept { return entryIndex(v) + 1; }
 
  private:
-  static NodeRange widen(NodeRange r) noexcept {
-    const float a = r.lo < 0 ? -r.lo : r.lo, b = r.hi < 0 ? -r.hi : r.hi;
-    const float eps = 1e-5f * (a > b ? a : b);
-    return NodeRange{r.lo - eps, r.hi + eps};
-  }
-  // The same float arithmetic as core::lookupTable after core::normalizeScalar.
   int entryIndex(float v) const noexcept {
     const float x = core::normalizeScalar(v, windowLo_, windowInvWidth_) * float(size_ - 1);
     const int i = int(x);
@@ -82,10 +70,14 @@ class OpacityRangeTable {
   int visibleBetween(int a, int b) const noexcept { return prefix_[b + 1] - prefix_[a]; }
 
   core::Mode mode_ = core::Mode::Dvr;
-  float windowLo_ = 0, windowInvWidth_ = 1, iso_ = 0;
+  float windowLo_ = 0, windowInvWidth_ = 1, iso_ = 0, eps_ = 1e-5f;
   int size_ = 0;
   int firstVisible_ = 0;
   std::vector<int32_t> prefix_;  // prefix_[i]: visible entries among [0, i)
+  // Threshold form: needed <=> lo <= neededLoMax_ && hi >= neededHiMin_; fully needed <=>
+  // lo >= fullLoMin_ && hi <= fullHiMax_ (NaN: never).
+  bool thresholds_ = false;
+  float neededLoMax_ = 0, neededHiMin_ = 0, fullLoMin_ = 0, fullHiMax_ = 0;
 };
 
 }  // namespace volcast::accel

@@ -39,13 +39,13 @@ struct RangeTableCache {
   bool valid = false;
 
   const accel::OpacityRangeTable& get(const std::vector<core::Vec4>& baked,
-                                      const core::MarchParams& m) {
+                                      const core::MarchParams& m, float magnitude) {
     const bool same =
         valid && mode == m.mode && windowLo == m.windowLo && windowInvWidth == m.windowInvWidth &&
         iso == m.isoValue && table.size() == baked.size() &&
         std::memcmp(table.data(), baked.data(), baked.size() * sizeof(core::Vec4)) == 0;
     if (!same) {
-      ranges = accel::OpacityRangeTable::build(baked.data(), int(baked.size()), m);
+      ranges = accel::OpacityRangeTable::build(baked.data(), int(baked.size()), m, magnitude);
       table = baked;
       mode = m.mode;
       windowLo = m.windowLo;
@@ -83,8 +83,8 @@ class CpuRenderer final : public Renderer {
       accel::WorklistBuildOptions wo;
       wo.mode = options.ess;
       wo.threads = options.threads;
-      built = builder_->build(frame, ranges_.get(table, frame.march), 0, frame.tiles.tileCount(),
-                              wo, worklist_);
+      built = builder_->build(frame, ranges_.get(table, frame.march, octree_.finiteMagnitude()), 0,
+                              frame.tiles.tileCount(), wo, worklist_);
       view = worklist_.view();
     }
     const auto s2 = std::chrono::steady_clock::now();

@@ -62,7 +62,9 @@ TableSetup makeSetup(std::mt19937& rng, const Volume& v, RenderMode mode, int ta
   TableSetup s;
   s.table = bakeTransferTable(tf, o);
   s.march = makeFrameParams(v, Camera::orbit(v, 0, 0), tf, o).march;
-  s.ranges = OpacityRangeTable::build(s.table.data(), tableSize, s.march);
+  const float magnitude =
+      float(std::max(std::fabs(r.min), std::fabs(r.max))) * sampleScale(v.type());
+  s.ranges = OpacityRangeTable::build(s.table.data(), tableSize, s.march, magnitude);
   return s;
 }
 
@@ -75,14 +77,32 @@ bool anyOf(float lo, float hi, int steps, F&& f) {
   return false;
 }
 
+// The answer the table must give, from its definition: the entries a widened range reaches.
+bool definedNeeded(const TableSetup& s, NodeRange r) {
+  const OpacityRangeTable& t = s.ranges;
+  const float e = t.epsilon();
+  if (s.march.mode == core::Mode::Iso) {
+    return r.lo - e <= s.march.isoValue && s.march.isoValue <= r.hi + e;
+  }
+  const int a = t.entryLo(r.lo - e), b = t.entryHi(r.hi + e);
+  if (s.march.mode == core::Mode::Mip) return b >= t.firstVisible();
+  for (int i = a; i <= b; ++i) {
+    if (s.table[size_t(i)].w > 0) return true;
+  }
+  return false;
+}
+
 TEST(OpacityRangeTable, MatchesBruteForceForRandomTfsRangesAndModes) {
   std::mt19937 rng(99);
-  const Volume vol = testing::randomVolume({8, 8, 8}, VoxelType::U16, 4, 0, 65535);
-  int neededSeen = 0, emptySeen = 0, fullSeen = 0;
-  for (int trial = 0; trial < 120; ++trial) {
+  const Volume u16 = testing::randomVolume({8, 8, 8}, VoxelType::U16, 4, 0, 65535);
+  const Volume f32 = testing::randomVolume({8, 8, 8}, VoxelType::F32, 4, -50, 300);
+  int neededSeen = 0, emptySeen = 0, fullSeen = 0, thresholdSeen = 0, prefixSeen = 0;
+  for (int trial = 0; trial < 160; ++trial) {
     const RenderMode mode = testing::randomMode(rng);
     const int sizes[] = {2, 7, 256, 1024};
-    const TableSetup s = makeSetup(rng, vol, mode, sizes[rng() % 4]);
+    const TableSetup s = makeSetup(rng, trial % 2 ? f32 : u16, mode, sizes[rng() % 4]);
+    thresholdSeen += s.ranges.usesThresholds();
+    prefixSeen += !s.ranges.usesThresholds();
     const float wlo = s.march.windowLo, whi = s.windowHi(), w = whi - wlo;
     std::uniform_real_distribution<float> u(wlo - 0.2f * w, whi + 0.2f * w);
     for (int q = 0; q < 150; ++q) {
@@ -91,6 +111,8 @@ TEST(OpacityRangeTable, MatchesBruteForceForRandomTfsRangesAndModes) {
       if (q % 10 == 0) hi = lo;  // single values
       const NodeRange r{lo, hi};
       const bool needed = s.ranges.needed(r), full = s.ranges.fullyNeeded(r);
+      // Thresholds and prefix counts both give exactly the defined answer.
+      ASSERT_EQ(needed, definedNeeded(s, r)) << "trial " << trial << " " << lo << ".." << hi;
       neededSeen += needed;
       emptySeen += !needed;
       fullSeen += full;
@@ -125,7 +147,7 @@ TEST(OpacityRangeTable, MatchesBruteForceForRandomTfsRangesAndModes) {
         if (lo <= iso && iso <= hi) {
           ASSERT_TRUE(needed);
         }
-        const float tol = 1e-4f * std::max(std::fabs(lo), std::fabs(hi)) + 1e-7f;
+        const float tol = 2.0f * s.ranges.epsilon();
         if (iso < lo - tol || iso > hi + tol) {
           ASSERT_FALSE(needed);
         }
@@ -146,6 +168,8 @@ TEST(OpacityRangeTable, MatchesBruteForceForRandomTfsRangesAndModes) {
   EXPECT_GT(neededSeen, 1000);
   EXPECT_GT(emptySeen, 500);
   EXPECT_GT(fullSeen, 200);
+  EXPECT_GT(thresholdSeen, 20);
+  EXPECT_GE(prefixSeen, 3);
 }
 
 TEST(OpacityRangeTable, ClearTfIsEmptyEverywhereAndOpaqueTfIsFull) {

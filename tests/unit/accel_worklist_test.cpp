@@ -54,8 +54,8 @@ Built buildLists(const Volume& v, const accel::MinMaxOctree& tree, const Camera&
   Built b;
   b.frame = makeFrameParams(v, cam, tf, o);
   b.table = bakeTransferTable(tf, o);
-  const auto ranges =
-      accel::OpacityRangeTable::build(b.table.data(), int(b.table.size()), b.frame.march);
+  const auto ranges = accel::OpacityRangeTable::build(b.table.data(), int(b.table.size()),
+                                                      b.frame.march, tree.finiteMagnitude());
   WorklistBuilder builder(tree);
   WorklistBuildOptions wo;
   wo.mode = mode;
