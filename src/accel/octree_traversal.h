@@ -94,6 +94,15 @@ inline bool slabInterval(const IndexRay& r, const float inv[3], core::Vec3 lo, c
   return tMin <= tMax;
 }
 
+inline float maxOf(float a, float b, float c, float d) noexcept {
+  const float ab = a > b ? a : b, cd = c > d ? c : d;
+  return ab > cd ? ab : cd;
+}
+inline float minOf(float a, float b, float c, float d) noexcept {
+  const float ab = a < b ? a : b, cd = c < d ? c : d;
+  return ab < cd ? ab : cd;
+}
+
 // Calls emit(t0, t1) per needed leaf (or fully needed node) crossed, front to back (intervals
 // of dilated neighbours may overlap and come slightly out of order; callers sort). A node's
 // children are tested together: the slab parameters of the three planes per axis that bound
@@ -118,6 +127,7 @@ int traverseOctree(const MinMaxOctree& tree, const OpacityRangeTable& table, con
     absInv[a] = inv[a] < 0 ? -inv[a] : inv[a];
   }
   const int mask = (d[0] < 0 ? 1 : 0) | (d[1] < 0 ? 2 : 0) | (d[2] < 0 ? 4 : 0);
+  const bool anyFlat = flat[0] || flat[1] || flat[2];
   const core::Int3 nd = tree.volumeDims();
   const float last[3] = {float(nd.x - 1), float(nd.y - 1), float(nd.z - 1)};
 
@@ -203,29 +213,32 @@ int traverseOctree(const MinMaxOctree& tree, const OpacityRangeTable& table, con
           ++visited;
           const NodeRange range = row[cx];
           if (!table.needed(range)) continue;
-          const int hh[3] = {hx, hy, hz};
           float t0 = e.t0, t1 = e.t1;  // a child's dilated box lies within its parent's
-          bool in = true;
           if constexpr (Dilation::kConstant) {
-            for (int a = 0; a < 3; ++a) {
-              t0 = enter[a][hh[a]] > t0 ? enter[a][hh[a]] : t0;
-              t1 = exit[a][hh[a]] < t1 ? exit[a][hh[a]] : t1;
-              in = in && inside[a][hh[a]];
-            }
+            t0 = maxOf(t0, enter[0][hx], enter[1][hy], enter[2][hz]);
+            t1 = minOf(t1, exit[0][hx], exit[1][hy], exit[2][hz]);
+            if (anyFlat && !(inside[0][hx] && inside[1][hy] && inside[2][hz])) continue;
           } else {
             const float r = dilation.radius(farSq[0][hx] + farSq[1][hy] + farSq[2][hz]);
-            const float is[3] = {dilation.invSpacing.x, dilation.invSpacing.y,
-                                 dilation.invSpacing.z};
-            for (int a = 0; a < 3; ++a) {
-              const float g = r * is[a] + dilation.delta;
-              const float en = tNear[a][hh[a]] - g * absInv[a];
-              const float ex = tFar[a][hh[a]] + g * absInv[a];
-              t0 = en > t0 ? en : t0;
-              t1 = ex < t1 ? ex : t1;
-              in = in && (!flat[a] || (o[a] >= lo[a][hh[a]] - g && o[a] <= hi[a][hh[a]] + g));
+            const float gx = r * dilation.invSpacing.x + dilation.delta;
+            const float gy = r * dilation.invSpacing.y + dilation.delta;
+            const float gz = r * dilation.invSpacing.z + dilation.delta;
+            t0 = maxOf(t0, tNear[0][hx] - gx * absInv[0], tNear[1][hy] - gy * absInv[1],
+                       tNear[2][hz] - gz * absInv[2]);
+            t1 = minOf(t1, tFar[0][hx] + gx * absInv[0], tFar[1][hy] + gy * absInv[1],
+                       tFar[2][hz] + gz * absInv[2]);
+            if (anyFlat) {
+              const float g[3] = {gx, gy, gz};
+              const int hh[3] = {hx, hy, hz};
+              bool in = true;
+              for (int a = 0; a < 3; ++a) {
+                in = in &&
+                     (!flat[a] || (o[a] >= lo[a][hh[a]] - g[a] && o[a] <= hi[a][hh[a]] + g[a]));
+              }
+              if (!in) continue;
             }
           }
-          if (!in || !(t0 <= t1)) continue;
+          if (!(t0 <= t1)) continue;
           if (cl == 0) {
             emit(t0, t1);  // leaves, already in order
             continue;
