@@ -21,26 +21,39 @@ struct LatticeSpan {
 // after a margin of many ulps: a sample the renderer computes at t >= t0 must not be lost to the
 // rounding of t0 = m0 * dt or of its own lattice index ceil((t0 - tBase) / dt).
 inline LatticeSpan snapOutward(float t0, float t1, float dt) {
-  const double a = t0, b = t1;
+  const double a = t0, b = t1, inv = 1.0 / double(dt);
   const double margin = 2e-6 * std::max(std::fabs(a), std::fabs(b)) + 1e-4 * double(dt);
   constexpr double kLimit = 1 << 30;
-  const double m0 = std::clamp(std::floor((a - margin) / dt), -kLimit, kLimit);
-  const double m1 = std::clamp(std::ceil((b + margin) / dt), -kLimit, kLimit);
+  const double m0 = std::clamp(std::floor((a - margin) * inv), -kLimit, kLimit);
+  const double m1 = std::clamp(std::ceil((b + margin) * inv), -kLimit, kLimit);
   return LatticeSpan{int(m0), int(m1)};
 }
 
-// Sorts (the input is nearly sorted: insertion sort) and merges spans that overlap or touch
-// (no base-lattice point between them; with jitter this adds at most one sample per merge).
-inline void coalesce(std::vector<LatticeSpan>& s) {
-  for (size_t i = 1; i < s.size(); ++i) {
-    const LatticeSpan v = s[i];
-    size_t j = i;
-    while (j > 0 && s[j - 1].m0 > v.m0) {
-      s[j] = s[j - 1];
-      --j;
-    }
-    s[j] = v;
+// Appends a span, merging it into the last one when it follows in order and touches it (the
+// common case: a ray's leaves arrive front to back). Returns false when it came out of order
+// (the list then needs coalesce()).
+inline bool appendSpan(std::vector<LatticeSpan>& s, LatticeSpan v) {
+  if (s.empty()) {
+    s.push_back(v);
+    return true;
   }
+  LatticeSpan& last = s.back();
+  if (v.m0 < last.m0) {
+    s.push_back(v);
+    return false;
+  }
+  if (int64_t(v.m0) <= int64_t(last.m1) + 1) {
+    last.m1 = std::max(last.m1, v.m1);
+  } else {
+    s.push_back(v);
+  }
+  return true;
+}
+
+// Sorts and merges spans that overlap or touch (no base-lattice point between them; with jitter
+// this adds at most one sample per merge).
+inline void coalesce(std::vector<LatticeSpan>& s) {
+  std::sort(s.begin(), s.end(), [](LatticeSpan a, LatticeSpan b) { return a.m0 < b.m0; });
   size_t out = 0;
   for (size_t i = 0; i < s.size(); ++i) {
     if (out > 0 && int64_t(s[i].m0) <= int64_t(s[out - 1].m1) + 1) {

@@ -58,14 +58,11 @@ template <class Dilation>
 int traceSpans(const MinMaxOctree& tree, const OpacityRangeTable& table, const IndexRay& ray,
                const Dilation& dilation, float dt, float pad, std::vector<LatticeSpan>& out) {
   out.clear();
+  bool ordered = true;
   const int visited = traverseOctree(tree, table, ray, 0.0f, kFar, dilation, [&](float a, float b) {
-    out.push_back(snapOutward(a - pad, b + pad, dt));
+    ordered = appendSpan(out, snapOutward(a - pad, b + pad, dt)) && ordered;
   });
-  if (!std::is_sorted(out.begin(), out.end(),
-                      [](LatticeSpan x, LatticeSpan y) { return x.m0 < y.m0; })) {
-    std::sort(out.begin(), out.end(), [](LatticeSpan x, LatticeSpan y) { return x.m0 < y.m0; });
-  }
-  coalesce(out);
+  if (!ordered) coalesce(out);
   return visited;
 }
 
@@ -261,8 +258,6 @@ WorklistBuildStats WorklistBuilder::build(const core::FrameParams& f,
                          row.spans.begin() + row.begin[c + 1]);
           }
         }
-        std::sort(spans.begin(), spans.end(),
-                  [](LatticeSpan a, LatticeSpan b) { return a.m0 < b.m0; });
         coalesce(spans);
       }
       if (int(spans.size()) > cap) {
