@@ -414,6 +414,47 @@ void benchDatasets(const Args& a) {
   jsonSection("datasets", js.str());
 }
 
+// The leaf size B trades octree size and traversal work against how tightly lists hug the data.
+void benchLeafSize(const Args& a) {
+  std::printf("\n== Leaf size B (conservative, %dx%d, 1 thread)\n", a.size, a.size);
+  std::printf("%-17s %4s %10s %10s %12s %9s %9s %9s\n", "dataset", "B", "build ms", "MB",
+              "rays/cpu-s", "nodes/r", "seg/reg", "skipEst");
+  std::vector<Dataset> sets = loadDatasets(a);
+  std::ostringstream js;
+  js << "[";
+  bool first = true;
+  for (const Dataset& d : sets) {
+    if (d.name != "sparse-blobs-256" && d.name != "shepp-logan-256" && d.name != "AVM" &&
+        d.name != "bonsai") {
+      continue;
+    }
+    const Camera cam = Camera::orbit(*d.volume, d.azimuth, d.elevation);
+    RenderOptions o;
+    o.width = o.height = a.size;
+    const core::FrameParams f = makeFrameParams(*d.volume, cam, d.tf, o);
+    const auto table = bakeTransferTable(d.tf, o);
+    for (int B : {4, 8, 16}) {
+      const accel::MinMaxOctree tree = accel::MinMaxOctree::build(*d.volume, B);
+      const auto ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march,
+                                                          tree.finiteMagnitude());
+      const Stage1 s1 = timeStage1(tree, f, ranges, EssMode::Conservative, 1, a.runs);
+      const double nodes = double(s1.stats.nodesVisited) / double(s1.stats.rays);
+      const double seg = double(s1.stats.segments) / double(s1.stats.regions);
+      std::printf("%-17s %4d %10.1f %10.2f %12.3g %9.1f %9.2f %9.3f\n", d.name.c_str(), B,
+                  tree.buildMs(), double(tree.memoryBytes()) / 1048576.0, s1.raysPerCpuSecond,
+                  nodes, seg, s1.stats.skippedEstimate());
+      js << (first ? "" : ",") << "\n    {\"dataset\": \"" << d.name << "\", \"leaf_size\": " << B
+         << ", \"build_ms\": " << tree.buildMs() << ", \"memory_bytes\": " << tree.memoryBytes()
+         << ", \"rays_per_cpu_s\": " << s1.raysPerCpuSecond << ", \"nodes_per_ray\": " << nodes
+         << ", \"segments_per_region\": " << seg
+         << ", \"skipped_estimate\": " << s1.stats.skippedEstimate() << "}";
+      first = false;
+    }
+  }
+  js << "\n  ]";
+  jsonSection("leaf_size", js.str());
+}
+
 // The corners approximation against none as regions grow relative to the octree's leaves: larger
 // k at the main size, and k = 4 at 128^2 (a region then spans several voxels).
 void benchCornerErrors(const Args& a) {
@@ -486,6 +527,7 @@ int run(int argc, char** argv) {
   benchOctreeBuild(a);
   benchRangeTable();
   benchDatasets(a);
+  benchLeafSize(a);
   benchCornerErrors(a);
   const std::string loadEnd = loadAverage();
   std::printf("load average at end: %s\n", loadEnd.c_str());

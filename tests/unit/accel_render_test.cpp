@@ -109,10 +109,10 @@ TEST(EssRender, ConservativeEqualsNoneOnAnAnisotropicPhantomForSeveralK) {
   auto v = std::make_shared<Volume>(testing::sheppLogan(40, VoxelType::I16));
   v->spacing = {0.8f, 1.0f, 1.7f};
   v->origin = {5.0f, -3.0f, 12.0f};
-  for (int k : {1, 4, 8}) {
+  for (int k : {1, 8}) {  // k = 4 runs in every other test
     RenderOptions o;
-    o.width = 48;
-    o.height = 48;
+    o.width = 40;
+    o.height = 40;
     o.regionSize = k;
     o.isoValue = 1500;
     SCOPED_TRACE("k " + std::to_string(k));
