@@ -348,14 +348,17 @@ void benchDatasets(const Args& a) {
     Frame none;
     for (EssMode ess : {EssMode::None, EssMode::Corners, EssMode::Conservative}) {
       o.ess = ess;
-      std::vector<double> s1, s2, tot;
+      std::vector<double> s1, s2, tot, cpu;
       Frame fr;
       for (int r = 0; r < a.runs + 1; ++r) {
+        const double c0 = cpuMs();
         fr.image = renderer->render(cam, d.tf, o, &fr.stats);
+        const double c = cpuMs() - c0;
         if (r == 0) continue;  // warm-up
         s1.push_back(fr.stats.stage1Ms);
         s2.push_back(fr.stats.stage2Ms);
         tot.push_back(fr.stats.totalMs);
+        cpu.push_back(c);
       }
       if (ess == EssMode::None) none = fr;
       Stage1 one, two;
@@ -382,19 +385,20 @@ void benchDatasets(const Args& a) {
       }
       if (ess == EssMode::None) writePng(stem + ".png", fr.image);
       std::printf(
-          "%-17s %-12s %8.2f %8.2f %8.2f | %9.3g %9.3g %9.3g %7.1f | %7.2f %5d %6.3f %6.3f | %7.2f "
-          "%8.2g\n",
+          "%-17s %-12s %8.2f %8.2f %8.2f %8.1f | %9.3g %9.3g %9.3g %7.1f | %7.2f %5d %6.3f %6.3f | "
+          "%7.2f %8.2g\n",
           d.name.c_str(), std::string(toString(ess)).c_str(), median(s1), median(s2), median(tot),
-          one.raysPerSecPerThread, two.raysPerSecPerThread, one.raysPerCpuSecond, nodesPerRay,
-          segPerRegion, st.maxSegmentsInRegion, skip, st.skippedEstimate(), diff.psnr, diff.maxAbs);
+          median(cpu), one.raysPerSecPerThread, two.raysPerSecPerThread, one.raysPerCpuSecond,
+          nodesPerRay, segPerRegion, st.maxSegmentsInRegion, skip, st.skippedEstimate(), diff.psnr,
+          diff.maxAbs);
       const Dims dims = d.volume->dims();
       js << (first ? "" : ",") << "\n    {\"dataset\": \"" << d.name << "\", \"kind\": \"" << d.kind
          << "\", \"dims\": [" << dims.x << ", " << dims.y << ", " << dims.z << "], \"type\": \""
          << toString(d.volume->type()) << "\", \"tf\": \"" << d.tf.name() << "\", \"ess\": \""
          << toString(ess) << "\", \"image\": " << a.size << ", \"stage1_ms\": " << median(s1)
          << ", \"stage2_ms\": " << median(s2) << ", \"total_ms\": " << median(tot)
-         << ", \"samples\": " << fr.stats.samples << ", \"rays\": " << st.rays
-         << ", \"stage1_only_ms_1_thread\": " << one.ms
+         << ", \"total_cpu_ms\": " << median(cpu) << ", \"samples\": " << fr.stats.samples
+         << ", \"rays\": " << st.rays << ", \"stage1_only_ms_1_thread\": " << one.ms
          << ", \"stage1_only_ms_2_threads\": " << two.ms
          << ", \"rays_per_s_per_thread_1\": " << one.raysPerSecPerThread
          << ", \"rays_per_s_per_thread_2\": " << two.raysPerSecPerThread
