@@ -19,41 +19,43 @@ int leavesAlong(int n, int leafSize) {
   return std::max(1, (n - 1 + leafSize - 1) / leafSize);
 }
 
-// Leaves of one row (fixed leaf y and z): min/max over the (B+1)^3 voxels of each leaf, read
-// row by row so memory is streamed. Values are converted to sample units exactly as
-// core::DenseGrid::fetch does (float(stored) * scale), so the ranges are those the sampler sees.
+// Leaves of one row (fixed leaf y and z): first the element-wise min/max over the (B+1)^2 voxel
+// rows the leaf row covers (contiguous, vectorised loops: the volume is streamed once per leaf
+// row), then per leaf the min/max over its B+1 columns of that. Values are converted to sample
+// units exactly as core::DenseGrid::fetch does (float(stored) * scale), so the ranges are those
+// the sampler sees.
 template <class T>
 void buildLeafRow(const T* data, core::Int3 n, int B, float scale, int leavesX, int ly, int lz,
-                  T* rowMin, T* rowMax, char* rowNan, NodeRange* out) {
-  std::fill(rowMin, rowMin + leavesX, std::numeric_limits<T>::max());
-  std::fill(rowMax, rowMax + leavesX, std::numeric_limits<T>::lowest());
-  std::fill(rowNan, rowNan + leavesX, char(0));
+                  T* colMin, T* colMax, unsigned char* colNan, NodeRange* out) {
+  const int nx = n.x;
+  std::fill(colMin, colMin + nx, std::numeric_limits<T>::max());
+  std::fill(colMax, colMax + nx, std::numeric_limits<T>::lowest());
+  std::fill(colNan, colNan + nx, static_cast<unsigned char>(0));
   const int z0 = lz * B, z1 = std::min(z0 + B, n.z - 1);
   const int y0 = ly * B, y1 = std::min(y0 + B, n.y - 1);
   for (int z = z0; z <= z1; ++z) {
     for (int y = y0; y <= y1; ++y) {
-      const T* row = data + (int64_t(z) * n.y + y) * int64_t(n.x);
-      for (int lx = 0; lx < leavesX; ++lx) {
-        const int x0 = lx * B, x1 = std::min(x0 + B, n.x - 1);
-        T mn = rowMin[lx], mx = rowMax[lx];
-        bool nan = false;
-        for (int x = x0; x <= x1; ++x) {
-          const T v = row[x];
-          mn = v < mn ? v : mn;
-          mx = v > mx ? v : mx;
-          if constexpr (std::is_floating_point_v<T>) nan |= v != v;
-        }
-        rowMin[lx] = mn;
-        rowMax[lx] = mx;
-        rowNan[lx] |= char(nan);
+      const T* row = data + (int64_t(z) * n.y + y) * int64_t(nx);
+      for (int x = 0; x < nx; ++x) {
+        const T v = row[x];
+        colMin[x] = v < colMin[x] ? v : colMin[x];
+        colMax[x] = v > colMax[x] ? v : colMax[x];
+        if constexpr (std::is_floating_point_v<T>) colNan[x] |= static_cast<unsigned char>(v != v);
       }
     }
   }
   constexpr float kInf = std::numeric_limits<float>::infinity();
   for (int lx = 0; lx < leavesX; ++lx) {
+    const int x0 = lx * B, x1 = std::min(x0 + B, nx - 1);
+    T mn = colMin[x0], mx = colMax[x0];
+    unsigned char nan = colNan[x0];
+    for (int x = x0 + 1; x <= x1; ++x) {
+      mn = colMin[x] < mn ? colMin[x] : mn;
+      mx = colMax[x] > mx ? colMax[x] : mx;
+      nan |= colNan[x];
+    }
     // A NaN sample classifies like the bottom of the window: never let such a leaf be skipped.
-    out[lx] = rowNan[lx] ? NodeRange{-kInf, kInf}
-                         : NodeRange{float(rowMin[lx]) * scale, float(rowMax[lx]) * scale};
+    out[lx] = nan ? NodeRange{-kInf, kInf} : NodeRange{float(mn) * scale, float(mx) * scale};
   }
 }
 
@@ -65,8 +67,8 @@ void buildLeaves(const Volume& v, core::Int3 n, int B, core::Int3 leaves, NodeRa
   const int rows = leaves.y * leaves.z;
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<T> mn(size_t(leaves.x)), mx(size_t(leaves.x));
-    std::vector<char> nan(size_t(leaves.x));
+    std::vector<T> mn(size_t(n.x)), mx(size_t(n.x));
+    std::vector<unsigned char> nan(size_t(n.x));
 #pragma omp for schedule(dynamic, 1)
     for (int r = 0; r < rows; ++r) {
       const int ly = r % leaves.y, lz = r / leaves.y;
