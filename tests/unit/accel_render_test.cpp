@@ -130,6 +130,20 @@ TEST(EssRender, ConservativeEqualsNoneForGrazingOrthographicRays) {
                                TransferFunction::preset("ct-bone"), o);
 }
 
+TEST(EssRender, ConservativeEqualsNoneOnThinAndDegenerateVolumes) {
+  // Two slices, and a single slice whose sampled box has no thickness along z.
+  for (const Dims d : {Dims{37, 29, 2}, Dims{33, 21, 1}}) {
+    auto v = std::make_shared<Volume>(testing::randomVolume(d, VoxelType::U8, 7, 0, 255));
+    RenderOptions o;
+    o.width = 40;
+    o.height = 32;
+    o.isoValue = 128;
+    SCOPED_TRACE("dims z " + std::to_string(d.z));
+    expectConservativeEqualsNone(v, "thin" + std::to_string(d.z), cameraSet(*v, 21),
+                                 TransferFunction::preset("ct-bone"), o);
+  }
+}
+
 TEST(EssRender, CornersStayCloseToNone) {
   auto v = std::make_shared<Volume>(testing::sparseBlobs(48, 6, 9));
   auto r = Renderer::create(Backend::Cpu);
