@@ -41,6 +41,7 @@ if(VOLCAST_HAVE_CUDA)
                                                   POSITION_INDEPENDENT_CODE ON)
     target_compile_options(volcast_cuda PRIVATE
                            $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/cuda/cuda_target.cmake OPTIONAL)
   else()
     message(STATUS "volcast: nvcc found but src/cuda has no sources yet; CUDA backend not built")
   endif()

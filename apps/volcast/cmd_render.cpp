@@ -22,7 +22,7 @@ struct RenderArgs {
   std::string output = "volcast.png";
   std::string tf;  // empty: "phantom" for the built-in demo volume, else "ct-soft-bone"
   std::string window, size = "512x512", camera = "30,20", background, light;
-  std::string mode = "dvr", backend = "auto", ess = "none";
+  std::string mode = "dvr", backend = "auto", ess = "conservative";
   double iso = std::numeric_limits<double>::quiet_NaN();
   float step = 0.5f, termination = 0.99f, fov = 30.0f;
   int threads = 0, bits = 8, k = 4;
@@ -100,11 +100,14 @@ int runRender(const RenderArgs& a) {
   renderer->setVolume(volume);
   RenderStats stats;
   const Image image = renderer->render(camera, tf, o, &stats);
-  writePng(a.output, image, a.bits);
+  writeImage(a.output, image, a.bits);  // .exr: OpenEXR float (half with --bits 16)
   const std::string path = std::filesystem::absolute(a.output).string();
-  std::printf("wrote %s\n  image %dx%d, backend %s (%s, %d threads), render %.1f ms\n",
-              path.c_str(), o.width, o.height, stats.backend.c_str(), stats.device.c_str(),
-              stats.threads, stats.totalMs);
+  // Which backend ran and on what: CPU threads, or the GPU card.
+  const std::string where = stats.backend == "cpu"
+                                ? stats.device + ", " + std::to_string(stats.threads) + " threads"
+                                : stats.device;
+  std::printf("wrote %s\n  image %dx%d, backend %s (%s), render %.1f ms\n", path.c_str(), o.width,
+              o.height, stats.backend.c_str(), where.c_str(), stats.totalMs);
   if (a.stats) {
     std::printf(
         "  volume %s %lldx%lldx%lld %s; samples %llu (%.1f M/s); stage 1 %.2f ms, stage 2 %.2f "
@@ -152,7 +155,11 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--backend", args->backend, "cpu | cuda | auto")->capture_default_str();
   cmd->add_option("--threads", args->threads, "CPU threads (0 = all)")->capture_default_str();
   cmd->add_flag("--jitter", args->jitter, "Jitter ray starts per pixel (against wood-grain)");
-  cmd->add_option("--ess", args->ess, "Empty-space skipping: none | corners | conservative")
+  cmd->add_option("--ess", args->ess,
+                  "Empty-space skipping from a min-max octree: conservative (default: the image "
+                  "of none, bit for bit, with the empty space skipped), corners (the seed's "
+                  "approximation: each k x k region takes the union of its 4 corner rays' "
+                  "segments; may miss thin features) or none")
       ->capture_default_str();
   cmd->add_option("--k", args->k, "Region size k: work lists per k x k pixels")
       ->capture_default_str();
