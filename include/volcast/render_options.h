@@ -5,6 +5,8 @@
 #include <optional>
 #include <string_view>
 
+#include "volcast/streaming.h"
+
 namespace volcast {
 
 enum class RenderMode { Dvr, Mip, Iso };
@@ -27,8 +29,9 @@ struct RenderOptions {
   EssMode ess = EssMode::None;
   int regionSize = 4;  // k: regions of k x k pixels share one segment list
   int tileWidth = 32, tileHeight = 4;
-  int threads = 0;       // CPU threads; 0 = all hardware threads
-  int tableSize = 1024;  // entries in the baked TF table
+  int threads = 0;             // CPU threads; 0 = all hardware threads
+  int tableSize = 1024;        // entries in the baked TF table
+  StreamingOptions streaming;  // the GPU backend's pipeline (volcast/streaming.h)
 
   static constexpr int kMaxImageSide = 16384;
   // Throws Error(Usage) naming the field when a value is out of range.

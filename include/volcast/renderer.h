@@ -25,6 +25,7 @@ struct RenderStats {
   std::string backend;         // "cpu" or "cuda"
   std::string device;          // CPU model / GPU name
   int threads = 0;
+  StreamingStats streaming;  // the GPU pipeline's stages, copies and per-unit timeline
 };
 
 class Renderer {

@@ -5,6 +5,7 @@
 
 #if VOLCAST_WITH_CUDA
 #include "api/cuda_backend.h"
+#include "api/cuda_pipeline_backend.h"
 #endif
 
 namespace volcast {
@@ -27,7 +28,8 @@ std::unique_ptr<Renderer> Renderer::create(Backend backend) {
       return makeCpuRenderer();
     case Backend::Cuda:
 #if VOLCAST_WITH_CUDA
-      if (cudaDeviceAvailable()) return makeCudaRenderer();
+      // The streaming pipeline (issue 6): one launch for --ess none, units otherwise.
+      if (cudaDeviceAvailable()) return makeCudaPipelineRenderer();
       throw Error(ErrorKind::Runtime, "--backend cuda: no CUDA device is present");
 #else
       throw Error(

@@ -417,4 +417,32 @@ FrameResult FrameRenderer::render(const core::FrameParams& f, const core::Vec4* 
   return result;
 }
 
+DeviceResources FrameRenderer::prepareResources(const core::Vec4* table, int tableSize,
+                                                const KernelOptions& options) {
+  Impl& m = *impl_;
+  if (!hasVolume()) throw Error(ErrorKind::Usage, "CUDA renderer: no volume was set");
+  if (!table || tableSize < 2) {
+    throw Error(ErrorKind::Runtime, "CUDA renderer: the TF table needs at least 2 entries");
+  }
+  m.uploadTable(table, tableSize);
+  const bool strict = options.sampler == SamplerPath::Strict;
+  if (strict) m.ensureLinearVolume();
+  VOLCAST_CUDA_CHECK(cudaStreamSynchronize(m.stream.get()));
+  DeviceResources r;
+  r.volumeTexture = m.volumeTexture.get();
+  r.tableTexture = m.tableTexture.get();
+  r.table = m.tableBuffer.get();
+  r.tableSize = tableSize;
+  r.volumeLinear = strict ? m.volumeLinear.get() : nullptr;
+  r.kind = m.kind;
+  r.scale = m.scale;
+  r.tablePath = options.table;
+  if (!strict && r.tablePath == TablePath::Shared && tableSize > kMaxSharedTableEntries) {
+    r.tablePath = TablePath::Texture;
+  }
+  if (strict) r.tablePath = TablePath::Shared;
+  r.sharedLimitBytes = int(std::min<size_t>(m.info.sharedPerBlock, 48 * 1024));
+  return r;
+}
+
 }  // namespace volcast::cuda

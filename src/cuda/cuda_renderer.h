@@ -88,6 +88,20 @@ struct FrameResult {
   TablePath tablePath = TablePath::Shared;  // the classifier used (a huge table forces Texture)
 };
 
+// What the streaming pipeline (src/cuda/streaming_renderer.cu) needs of the uploaded volume and
+// table to launch the render kernel itself, unit by unit (CUDA handles as plain integers).
+struct DeviceResources {
+  unsigned long long volumeTexture = 0;  // cudaTextureObject_t
+  unsigned long long tableTexture = 0;   // cudaTextureObject_t, the 1D float4 table
+  const core::Vec4* table = nullptr;     // the baked table in device memory
+  int tableSize = 0;
+  const void* volumeLinear = nullptr;  // the strict path's linear copy (null otherwise)
+  VoxelKind kind = VoxelKind::U8;
+  float scale = 1.0f;
+  TablePath tablePath = TablePath::Shared;  // effective (a huge table forces Texture)
+  int sharedLimitBytes = 48 * 1024;         // per block, as render() uses it
+};
+
 class FrameRenderer {
  public:
   explicit FrameRenderer(int device = 0);
@@ -105,6 +119,11 @@ class FrameRenderer {
   // the device (benchmarks). worklist: null for no skipping.
   FrameResult render(const core::FrameParams& frame, const core::Vec4* table, int tableSize,
                      const WorklistInput* worklist, const KernelOptions& options, float* rgba);
+
+  // For the streaming pipeline: uploads the table when it changed (and the strict path's linear
+  // volume when needed), waits for the uploads, and returns the device handles.
+  DeviceResources prepareResources(const core::Vec4* table, int tableSize,
+                                   const KernelOptions& options);
 
  private:
   struct Impl;

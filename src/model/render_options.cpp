@@ -32,6 +32,7 @@ void RenderOptions::validate() const {
   if (threads < 0 || threads > 1024) bad("threads", "0 (all) .. 1024", threads);
   if (tableSize < 2 || tableSize > 65536) bad("table size", "2..65536", tableSize);
   if (!(shininess >= 1.0f && shininess <= 1024.0f)) bad("shininess", "1..1024", shininess);
+  streaming.validate();
 }
 
 std::string_view toString(RenderMode m) noexcept {

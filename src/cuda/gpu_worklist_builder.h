@@ -1,0 +1,87 @@
+// Stage 1 on the GPU (the modern alternative to the seed's CPU stage): one thread per region
+// traverses the min-max octree, uploaded once per volume, with the same arithmetic as
+// src/accel/worklist_builder.cpp (corner rays or the conservative region beam, lattice snapping,
+// union, clipping to the region's hull, capping by merging the smallest gaps), and writes the
+// flat layout of core/worklist.h on the device. A region's list is the CPU builder's list
+// whenever it has at most kMaxOpenSpans disjoint spans before clipping; beyond that the
+// smallest gaps are merged early, which only adds samples (still conservative).
+// The interface is free of CUDA headers (the api layer compiles it with the host compiler).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/frame.h"
+#include "core/worklist.h"
+
+namespace volcast::cuda {
+
+// The octree as src/accel/minmax_octree.h lays it out: a pyramid of x-fastest grids of
+// {lo, hi} float pairs, level 0 the leaves, concatenated.
+struct OctreeUpload {
+  const float* nodes = nullptr;  // 2 floats per node
+  std::size_t nodeCount = 0;
+  int levels = 0;
+  int leafSize = 8;
+  core::Int3 dims;                       // volume dims
+  std::vector<core::Int3> levelDims;     // levels entries
+  std::vector<std::size_t> levelOffset;  // node index of each level's first node
+};
+
+// The opacity range table of src/accel/opacity_range_table.h: a prefix count of visible table
+// entries (size + 1 entries) and what the lookup needs.
+struct RangeTableUpload {
+  std::vector<int32_t> prefix;
+  int size = 0;
+  int firstVisible = 0;
+  core::Mode mode = core::Mode::Dvr;
+  float windowLo = 0, windowInvWidth = 1, iso = 0;
+};
+// The same visibility rule as accel::OpacityRangeTable::build.
+RangeTableUpload makeRangeTable(const core::Vec4* table, int size, const core::MarchParams& m);
+
+enum class GpuEssMode { Corners, Conservative };
+
+struct GpuBuildResult {
+  // Device pointers, valid until the next build or setOctree.
+  const uint32_t* regionBegin = nullptr;  // regionCount + 1
+  const core::RaySegment* segments = nullptr;
+  int regionCount = 0;
+  double ms = 0;  // CUDA events around the build kernels
+  uint64_t segmentCount = 0;
+  uint64_t rays = 0;                          // traversals
+  double insideLength = 0, listedLength = 0;  // as WorklistBuildStats
+  int maxSegmentsPerTile = 0;
+};
+
+class GpuWorklistBuilder {
+ public:
+  static constexpr int kMaxLevels = 12;  // traversal stack: 7 * (levels - 1) + 1 entries
+  static constexpr int kMaxOpenSpans = 64;
+
+  GpuWorklistBuilder();
+  ~GpuWorklistBuilder();
+  GpuWorklistBuilder(const GpuWorklistBuilder&) = delete;
+  GpuWorklistBuilder& operator=(const GpuWorklistBuilder&) = delete;
+
+  // Throws Error(Usage) for trees deeper than kMaxLevels (callers fall back to CPU stage 1).
+  void setOctree(const OctreeUpload& tree);
+  bool hasOctree() const noexcept;
+  static bool supports(int levels) noexcept { return levels >= 1 && levels <= kMaxLevels; }
+
+  // The whole frame's lists (every tile), built and synchronised; `stream` is a cudaStream_t
+  // (null: the builder's own stream). maxSegmentsPerRegion in 1..kMaxSegmentsPerRegion.
+  GpuBuildResult build(const core::FrameParams& frame, const RangeTableUpload& table,
+                       GpuEssMode mode, int maxSegmentsPerRegion, void* stream = nullptr);
+
+  // Host copies of the last build's lists (tests compare them with the CPU builder's).
+  void download(std::vector<uint32_t>& regionBegin, std::vector<core::RaySegment>& segments) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace volcast::cuda
