@@ -23,6 +23,8 @@ struct RenderArgs {
   std::string tf;  // empty: "phantom" for the built-in demo volume, else "ct-soft-bone"
   std::string window, size = "512x512", camera = "30,20", background, light;
   std::string mode = "dvr", backend = "auto", ess = "none";
+  std::string essOn = "auto", schedule = "pipelined", timeline;  // the GPU pipeline
+  int unitTiles = 0, workers = 0;
   double iso = std::numeric_limits<double>::quiet_NaN();
   float step = 0.5f, termination = 0.99f, fov = 30.0f;
   int threads = 0, bits = 8, k = 4;
@@ -63,6 +65,18 @@ int runRender(const RenderArgs& a) {
                 "--ess: expected none|corners|conservative, found '" + a.ess + "'");
   }
   o.ess = *ess;
+  const auto essOn = parseEssPlacement(a.essOn);
+  if (!essOn)
+    throw Error(ErrorKind::Usage, "--ess-on: expected cpu|gpu|auto, found '" + a.essOn + "'");
+  o.streaming.essOn = *essOn;
+  const auto schedule = parseStreamSchedule(a.schedule);
+  if (!schedule) {
+    throw Error(ErrorKind::Usage,
+                "--schedule: expected pipelined|serial, found '" + a.schedule + "'");
+  }
+  o.streaming.schedule = *schedule;
+  o.streaming.unitTiles = a.unitTiles;
+  o.streaming.workers = a.workers;
   if (!a.background.empty()) {
     const auto b = parseNumberList("--background", a.background, 3, 4);
     o.background = {float(b[0]), float(b[1]), float(b[2]), b.size() > 3 ? float(b[3]) : 1.0f};
@@ -116,6 +130,28 @@ int runRender(const RenderArgs& a) {
         (long long)volume->dims().z, std::string(toString(volume->type())).c_str(),
         (unsigned long long)stats.samples, stats.samples / (stats.stage2Ms * 1e3), stats.stage1Ms,
         stats.stage2Ms);
+    const StreamingStats& p = stats.streaming;
+    if (!p.schedule.empty() && p.schedule != "single-shot") {
+      std::printf(
+          "  pipeline: stage 1 on %s (%s%s), %d units of %d tiles (%d launched), %d workers, "
+          "k=%d\n  stage 1 %.2f ms wall (%.2f ms summed), stage 2 %.2f ms, copies %.3f ms, "
+          "image %.3f ms\n  GPU waiting for work lists %.3f ms, overlap %.0f%%, skipped %.1f%%\n",
+          p.essOn.c_str(), p.schedule.c_str(), p.reused ? ", lists reused" : "", p.units,
+          p.unitTiles, p.unitsLaunched, p.workers, p.regionSize, p.stage1WallMs, p.stage1CpuMs,
+          p.stage2Ms, p.copyMs, p.downloadMs, p.gpuWaitMs, 100.0 * p.overlapFraction,
+          100.0 * stats.skippedFraction);
+    }
+  }
+  if (!a.timeline.empty()) {
+    const bool csv = a.timeline.size() >= 4 && a.timeline.substr(a.timeline.size() - 4) == ".csv";
+    std::FILE* out = std::fopen(a.timeline.c_str(), "wb");
+    if (!out) throw Error(ErrorKind::Runtime, "--timeline: cannot write " + a.timeline);
+    const std::string text = csv ? stats.streaming.timelineCsv() : stats.streaming.timelineJson();
+    const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
+    if (std::fclose(out) != 0 || !ok) {
+      throw Error(ErrorKind::Runtime, "--timeline: writing " + a.timeline + " failed");
+    }
+    std::printf("wrote %s\n", a.timeline.c_str());
   }
   return 0;
 }
@@ -159,6 +195,18 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   cmd->add_option("--k", args->k, "Region size k: work lists per k x k pixels")
       ->capture_default_str();
+  cmd->add_option("--ess-on", args->essOn, "GPU backend: where stage 1 runs: cpu | gpu | auto")
+      ->capture_default_str();
+  cmd->add_option("--schedule", args->schedule,
+                  "GPU backend, stage 1 on the CPU: pipelined | serial (baseline)")
+      ->capture_default_str();
+  cmd->add_option("--unit-tiles", args->unitTiles,
+                  "GPU pipeline: tiles per streamed unit (0 = automatic)")
+      ->capture_default_str();
+  cmd->add_option("--workers", args->workers, "GPU pipeline: stage-1 threads (0 = automatic)")
+      ->capture_default_str();
+  cmd->add_option("--timeline", args->timeline,
+                  "GPU pipeline: write the per-unit timeline (.json, or .csv)");
   cmd->add_option("--bits", args->bits, "PNG bit depth 8 (sRGB) or 16 (linear)")
       ->check(CLI::IsMember({8, 16}));
   cmd->add_flag("--stats", args->stats, "Print samples and stage times");
