@@ -124,7 +124,13 @@ TEST(StreamPipeline, StrictPathSerialScheduleAndReuseGiveTheSameBits) {
   s.options.streaming.schedule = StreamSchedule::Serial;
   EXPECT_TRUE(sameBits(r->render(s.camera, s.tf, s.options, &st), ref));
   EXPECT_EQ(st.streaming.schedule, "serial");
-  EXPECT_EQ(st.streaming.overlapFraction, 0.0) << "serial: no kernel runs during stage 1";
+  double lastBuild = 0, firstKernel = 1e30;
+  for (const UnitTiming& u : st.streaming.timeline) {
+    lastBuild = std::max(lastBuild, u.buildEndMs);
+    if (u.launched) firstKernel = std::min(firstKernel, u.kernelStartMs);
+  }
+  // Serial: no kernel starts before the last unit's stage 1 ended (clocks agree to ~10 us).
+  EXPECT_GE(firstKernel, lastBuild - 0.05);
   // Reuse: the second frame with the same camera and TF skips stage 1 and the copies.
   s.options.streaming.schedule = StreamSchedule::Pipelined;
   s.options.streaming.reuseWorklists = true;
