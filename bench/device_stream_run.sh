@@ -2,7 +2,8 @@
 # One call on the GPU machine for issue 6: build, the streaming tests, `volcast bench`.
 # Run from the tree's root there: bash bench/device_stream_run.sh [bench seconds]
 # Expects data/*.nii.gz (NIfTI-1, u8, vox_offset 352) and googletest/ beside the sources; writes
-# its logs and results to $OUT (at most 8 files come back).
+# its logs and results to $OUT (at most 8 files come back). Warnings are not errors there: its
+# gcc 13 warns differently from the gcc 12 that CI (-DVOLCAST_WERROR=ON) builds with.
 set -u
 OUT=${OUT:-/tmp/out}
 BENCH_SECONDS=${1:-200}
@@ -34,7 +35,7 @@ gtest=()
 [ -d googletest ] && gtest=(-DVOLCAST_GTEST_SOURCE_DIR="$PWD/googletest")
 t0=$(date +%s)
 {
-  cmake --preset gpu -G Ninja -DVOLCAST_WERROR=ON "${gtest[@]}" &&
+  cmake --preset gpu -G Ninja "${gtest[@]}" &&
     cmake --build build/gpu -j16 --target volcast_cli volcast_gpu_tests
 } >"$OUT/build.log" 2>&1
 build_rc=$?
