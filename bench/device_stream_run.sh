@@ -52,7 +52,8 @@ echo "stream + backend gpu tests rc=$? in $(( $(date +%s) - t0 )) s" | tee -a "$
 grep -E "^\[  (FAILED|PASSED|SKIPPED) |Failure|512x384" "$OUT/gpu_tests.log" | head -40
 
 t0=$(date +%s)
-timeout $((BENCH_SECONDS + 90)) ./build/gpu/bin/volcast bench --out "$OUT" --datasets "$manifest" \
-  --time-limit "$BENCH_SECONDS" >"$OUT/bench_stdout.log" 2>&1
+timeout $((BENCH_SECONDS + 60)) ./build/gpu/bin/volcast bench --out "$OUT" --datasets "$manifest" \
+  --time-limit "$BENCH_SECONDS" --frames "${FRAMES:-8}" --warmup 1 --cpu-frames 2 \
+  >"$OUT/bench_stdout.log" 2>&1
 echo "bench rc=$? in $(( $(date +%s) - t0 )) s"
 tail -c 5000 "$OUT/bench_stdout.log"

@@ -514,9 +514,10 @@ int runBench(const BenchArgs& args) {
     dsets.push(j);
   }
 
+  // Most telling first: a time limit cuts the tail.
   if (want.count("datasets")) b.datasets(sets);
+  if (want.count("cpu")) b.cpuVsGpu(sets);
   if (want.count("balance")) b.balance(*focus);
-  if (want.count("units")) b.units(*focus);
   if (want.count("volume")) {
     std::vector<int> sizes;
     for (int n = 64; n <= args.maxVolume; n *= 2)
@@ -530,7 +531,7 @@ int runBench(const BenchArgs& args) {
       sizes.push_back(n);
     b.sweep("screen", "fps vs screen size (" + focus->name + ")", sizes, false, focus);
   }
-  if (want.count("cpu")) b.cpuVsGpu(sets);
+  if (want.count("units")) b.units(*focus);
 
   Json top = Json::object();
   top.add("device", device).add("cpu", b.cpu->deviceName());
