@@ -114,7 +114,7 @@ int runRender(const RenderArgs& a) {
   renderer->setVolume(volume);
   RenderStats stats;
   const Image image = renderer->render(camera, tf, o, &stats);
-  writePng(a.output, image, a.bits);
+  writeImage(a.output, image, a.bits);  // .exr: OpenEXR float (half with --bits 16)
   const std::string path = std::filesystem::absolute(a.output).string();
   // Which backend ran and on what: CPU threads, or the GPU card.
   const std::string where = stats.backend == "cpu"
