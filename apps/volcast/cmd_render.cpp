@@ -22,7 +22,7 @@ struct RenderArgs {
   std::string output = "volcast.png";
   std::string tf;  // empty: "phantom" for the built-in demo volume, else "ct-soft-bone"
   std::string window, size = "512x512", camera = "30,20", background, light;
-  std::string mode = "dvr", backend = "auto", ess = "none";
+  std::string mode = "dvr", backend = "auto", ess = "conservative";
   std::string essOn = "auto", schedule = "pipelined", timeline;  // the GPU pipeline
   int unitTiles = 0, workers = 0;
   double iso = std::numeric_limits<double>::quiet_NaN();
@@ -191,7 +191,11 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--backend", args->backend, "cpu | cuda | auto")->capture_default_str();
   cmd->add_option("--threads", args->threads, "CPU threads (0 = all)")->capture_default_str();
   cmd->add_flag("--jitter", args->jitter, "Jitter ray starts per pixel (against wood-grain)");
-  cmd->add_option("--ess", args->ess, "Empty-space skipping: none | corners | conservative")
+  cmd->add_option("--ess", args->ess,
+                  "Empty-space skipping from a min-max octree: conservative (default: the image "
+                  "of none, bit for bit, with the empty space skipped), corners (the seed's "
+                  "approximation: each k x k region takes the union of its 4 corner rays' "
+                  "segments; may miss thin features) or none")
       ->capture_default_str();
   cmd->add_option("--k", args->k, "Region size k: work lists per k x k pixels")
       ->capture_default_str();
