@@ -142,7 +142,8 @@ class CudaPipelineRenderer final : public Renderer {
         c.table.size() == table.size() &&
         std::memcmp(c.table.data(), table.data(), table.size() * sizeof(core::Vec4)) == 0;
     if (!same) {
-      c.ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), m);
+      c.ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), m,
+                                                 octree_.finiteMagnitude());
       c.table = table;
       c.march = m;
       c.valid = true;
@@ -252,8 +253,8 @@ class CudaPipelineRenderer final : public Renderer {
       std::vector<unsigned char> key = listKey(frame, table, how);
       const bool reuse = o.streaming.reuseWorklists && key == lastKey_;
       lastKey_ = std::move(key);
-      const cuda::RangeTableUpload rt =
-          cuda::makeRangeTable(table.data(), int(table.size()), frame.march);
+      const cuda::RangeTableUpload rt = cuda::makeRangeTable(
+          table.data(), int(table.size()), frame.march, octree_.finiteMagnitude());
       r = stream_.renderGpuStage1(frame, table.data(), int(table.size()), kernel_, *gpuBuilder_, rt,
                                   o.ess == EssMode::Conservative ? cuda::GpuEssMode::Conservative
                                                                  : cuda::GpuEssMode::Corners,

@@ -7,6 +7,7 @@
 #include <cuda_runtime.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <cub/device/device_scan.cuh>
 #include <string>
@@ -22,7 +23,7 @@ namespace {
 constexpr float kFar = 3.0e38f;
 constexpr int kMaxLevels = GpuWorklistBuilder::kMaxLevels;
 constexpr int kOpen = GpuWorklistBuilder::kMaxOpenSpans;
-constexpr int kStack = 7 * (kMaxLevels - 1) + 1;
+constexpr int kStack = 8 * kMaxLevels;  // > 1 + 7 * (levels - 2): pops push at most 8
 constexpr int kBuildThreads = 128;
 
 struct DeviceOctree {
@@ -39,16 +40,10 @@ struct DeviceRangeTable {
   int size = 0;
   int firstVisible = 0;
   int mode = 0;
-  float windowLo = 0, windowInvWidth = 1, iso = 0;
+  float windowLo = 0, windowInvWidth = 1, iso = 0, eps = 1e-5f;
 };
 
-// --- accel::OpacityRangeTable ----------------------------------------------------------------
-
-__device__ float2 widen(float2 r) {
-  const float a = r.x < 0 ? -r.x : r.x, b = r.y < 0 ? -r.y : r.y;
-  const float eps = 1e-5f * (a > b ? a : b);
-  return make_float2(r.x - eps, r.y + eps);
-}
+// --- accel::OpacityRangeTable (its prefix form; its thresholds give the same answers) ---------
 
 __device__ int entryIndex(const DeviceRangeTable& t, float v) {
   const float x = core::normalizeScalar(v, t.windowLo, t.windowInvWidth) * float(t.size - 1);
@@ -61,26 +56,24 @@ __device__ int visibleBetween(const DeviceRangeTable& t, int a, int b) {
 }
 
 __device__ bool needed(const DeviceRangeTable& t, float2 r) {
-  const float2 w = widen(r);
   switch (t.mode) {
     case int(core::Mode::Dvr):
-      return visibleBetween(t, entryIndex(t, w.x), entryIndex(t, w.y) + 1) > 0;
+      return visibleBetween(t, entryIndex(t, r.x - t.eps), entryIndex(t, r.y + t.eps) + 1) > 0;
     case int(core::Mode::Mip):
-      return entryIndex(t, w.y) + 1 >= t.firstVisible;
+      return entryIndex(t, r.y + t.eps) + 1 >= t.firstVisible;
     default:
-      return w.x <= t.iso && t.iso <= w.y;
+      return r.x - t.eps <= t.iso && r.y + t.eps >= t.iso;
   }
 }
 
 __device__ bool fullyNeeded(const DeviceRangeTable& t, float2 r) {
-  const float2 w = widen(r);
   switch (t.mode) {
     case int(core::Mode::Dvr): {
-      const int a = entryIndex(t, w.x), b = entryIndex(t, w.y) + 1;
+      const int a = entryIndex(t, r.x - t.eps), b = entryIndex(t, r.y + t.eps) + 1;
       return visibleBetween(t, a, b) == b - a + 1;
     }
     case int(core::Mode::Mip):
-      return entryIndex(t, w.x) + 1 >= t.firstVisible;
+      return entryIndex(t, r.x + t.eps) + 1 >= t.firstVisible;
     default:
       return false;
   }
@@ -113,22 +106,38 @@ struct IndexRay {
   core::Vec3 dir;
 };
 
+__device__ float farther(float a, float b) {
+  a = a < 0 ? -a : a;
+  b = b < 0 ? -b : b;
+  return a > b ? a : b;
+}
+
 struct ConstantDilation {
+  static constexpr bool kConstant = true;
   core::Vec3 d;
   __device__ core::Vec3 operator()(const core::Aabb&) const { return d; }
+  __device__ float axis(int a) const { return a == 0 ? d.x : (a == 1 ? d.y : d.z); }
 };
 
 struct ConeDilation {
+  static constexpr bool kConstant = false;
   core::Vec3 eye, spacing, invSpacing;
   float spread = 0, delta = 0;
   __device__ core::Vec3 operator()(const core::Aabb& b) const {
-    const float fx = fmaxf(fabsf(b.lo.x - eye.x), fabsf(b.hi.x - eye.x)) * spacing.x;
-    const float fy = fmaxf(fabsf(b.lo.y - eye.y), fabsf(b.hi.y - eye.y)) * spacing.y;
-    const float fz = fmaxf(fabsf(b.lo.z - eye.z), fabsf(b.hi.z - eye.z)) * spacing.z;
+    const float fx = farther(b.lo.x - eye.x, b.hi.x - eye.x) * spacing.x;
+    const float fy = farther(b.lo.y - eye.y, b.hi.y - eye.y) * spacing.y;
+    const float fz = farther(b.lo.z - eye.z, b.hi.z - eye.z) * spacing.z;
     const float r = spread * sqrtf(fx * fx + fy * fy + fz * fz);
     return core::make3(r * invSpacing.x + delta, r * invSpacing.y + delta,
                        r * invSpacing.z + delta);
   }
+  __device__ float farSquared(int a, float lo, float hi) const {
+    const float e = a == 0 ? eye.x : (a == 1 ? eye.y : eye.z);
+    const float s = a == 0 ? spacing.x : (a == 1 ? spacing.y : spacing.z);
+    const float f = farther(lo - e, hi - e) * s;
+    return f * f;
+  }
+  __device__ float radius(float farSquaredSum) const { return spread * sqrtf(farSquaredSum); }
 };
 
 __device__ bool slabInterval(const IndexRay& r, const float inv[3], core::Vec3 lo, core::Vec3 hi,
@@ -154,6 +163,15 @@ __device__ bool slabInterval(const IndexRay& r, const float inv[3], core::Vec3 l
   t0 = tMin;
   t1 = tMax;
   return tMin <= tMax;
+}
+
+__device__ float maxOf(float a, float b, float c, float d) {
+  const float ab = a > b ? a : b, cd = c > d ? c : d;
+  return ab > cd ? ab : cd;
+}
+__device__ float minOf(float a, float b, float c, float d) {
+  const float ab = a < b ? a : b, cd = c < d ? c : d;
+  return ab < cd ? ab : cd;
 }
 
 // --- accel/lattice_spans.h: an always-coalesced, sorted set of lattice spans ------------------
@@ -209,15 +227,6 @@ struct SpanSet {
     ++n;
   }
 
-  __device__ void clip(int2 hull) {
-    int out = 0;
-    for (int i = 0; i < n; ++i) {
-      const int2 c = make_int2(max(s[i].x, hull.x), min(s[i].y, hull.y));
-      if (c.x <= c.y) s[out++] = c;
-    }
-    n = out;
-  }
-
   __device__ void cap(int c) {
     while (n > c && n >= 2)
       mergeSmallestGap();
@@ -225,56 +234,168 @@ struct SpanSet {
 };
 
 __device__ int2 snapOutward(float t0, float t1, float dt) {
-  const double a = t0, b = t1;
+  const double a = t0, b = t1, inv = 1.0 / double(dt);
   const double margin = 2e-6 * fmax(fabs(a), fabs(b)) + 1e-4 * double(dt);
   constexpr double kLimit = 1 << 30;
-  const double m0 = fmin(fmax(floor((a - margin) / dt), -kLimit), kLimit);
-  const double m1 = fmin(fmax(ceil((b + margin) / dt), -kLimit), kLimit);
+  const double m0 = fmin(fmax(floor((a - margin) * inv), -kLimit), kLimit);
+  const double m1 = fmin(fmax(ceil((b + margin) * inv), -kLimit), kLimit);
   return make_int2(int(m0), int(m1));
 }
 
-// traverseOctree + traceSpans: every needed leaf (or fully needed node) the dilated ray crosses,
-// snapped and merged into the set.
+// traverseOctree (children tested together, leaves emitted from their parent) + traceSpans.
+struct StackEntry {
+  unsigned long long key;  // level << 49 | whole << 48 | x << 32 | y << 16 | z
+  float t0, t1;
+};
+
+__device__ unsigned long long packEntry(int level, bool whole, int x, int y, int z) {
+  return (unsigned long long)level << 49 | (unsigned long long)(whole ? 1 : 0) << 48 |
+         (unsigned long long)unsigned(x) << 32 | (unsigned long long)unsigned(y) << 16 |
+         (unsigned long long)unsigned(z);
+}
+
 template <class Dilation>
-__device__ int traceInto(const DeviceOctree& tree, const DeviceRangeTable& table,
-                         const IndexRay& ray, const Dilation& dilation, float dt, float pad,
-                         SpanSet& set) {
-  unsigned long long stack[kStack];
-  int top = 0;
-  const float inv[3] = {1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z};
-  const int mask = (ray.dir.x < 0 ? 1 : 0) | (ray.dir.y < 0 ? 2 : 0) | (ray.dir.z < 0 ? 4 : 0);
-  auto pack = [](int level, int x, int y, int z) {
-    return (unsigned long long)level << 48 | (unsigned long long)unsigned(x) << 32 |
-           (unsigned long long)unsigned(y) << 16 | (unsigned long long)unsigned(z);
+__device__ void traceInto(const DeviceOctree& tree, const DeviceRangeTable& table,
+                          const IndexRay& ray, const Dilation& dilation, float dt, float pad,
+                          SpanSet& set) {
+  const float tMin = 0.0f, tMax = kFar;
+  auto emit = [&](float a, float b) {
+    const int2 m = snapOutward(a - pad, b + pad, dt);
+    set.insert(m.x, m.y);
   };
-  stack[top++] = pack(tree.levels - 1, 0, 0, 0);
-  int visited = 0;
-  while (top > 0) {
-    const unsigned long long e = stack[--top];
-    const int level = int(e >> 48), x = int((e >> 32) & 0xffff), y = int((e >> 16) & 0xffff),
-              z = int(e & 0xffff);
-    ++visited;
-    const float2 range = nodeRange(tree, level, x, y, z);
-    if (!needed(table, range)) continue;
-    const core::Aabb box = nodeBox(tree, level, x, y, z);
+  const float o[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
+  const float d[3] = {ray.dir.x, ray.dir.y, ray.dir.z};
+  float inv[3], absInv[3];
+  bool flat[3];
+#pragma unroll
+  for (int a = 0; a < 3; ++a) {
+    flat[a] = d[a] == 0.0f;
+    inv[a] = flat[a] ? 0.0f : 1.0f / d[a];
+    absInv[a] = inv[a] < 0 ? -inv[a] : inv[a];
+  }
+  const int mask = (d[0] < 0 ? 1 : 0) | (d[1] < 0 ? 2 : 0) | (d[2] < 0 ? 4 : 0);
+  const bool anyFlat = flat[0] || flat[1] || flat[2];
+  const float last[3] = {float(tree.dims.x - 1), float(tree.dims.y - 1), float(tree.dims.z - 1)};
+
+  StackEntry stack[kStack];
+  int top = 0;
+  {
+    const int level = tree.levels - 1;
+    const float2 range = nodeRange(tree, level, 0, 0, 0);
+    if (!needed(table, range)) return;
+    const core::Aabb box = nodeBox(tree, level, 0, 0, 0);
     const core::Vec3 g = dilation(box);
+    const float full[3] = {1.0f / d[0], 1.0f / d[1], 1.0f / d[2]};
     float t0, t1;
-    if (!slabInterval(ray, inv, box.lo - g, box.hi + g, 0.0f, kFar, t0, t1)) continue;
-    if (level == 0 || fullyNeeded(table, range)) {
-      const int2 m = snapOutward(t0 - pad, t1 + pad, dt);
-      set.insert(m.x, m.y);
+    if (!slabInterval(ray, full, box.lo - g, box.hi + g, tMin, tMax, t0, t1)) return;
+    stack[0] =
+        StackEntry{packEntry(level, level == 0 || fullyNeeded(table, range), 0, 0, 0), t0, t1};
+    top = 1;
+  }
+  const int hmask[3] = {mask & 1, (mask >> 1) & 1, (mask >> 2) & 1};
+  const float inf = 3.0e38f;
+  while (top > 0) {
+    const StackEntry e = stack[--top];
+    const int elevel = int(e.key >> 49);
+    if ((e.key >> 48) & 1) {
+      emit(e.t0, e.t1);
       continue;
     }
-    const int cl = level - 1;
+    const int ec[3] = {int((e.key >> 32) & 0xffff), int((e.key >> 16) & 0xffff),
+                       int(e.key & 0xffff)};
+    const int cl = elevel - 1;
     const core::Int3 cd = tree.levelDims[cl];
-    for (int c = 7; c >= 0; --c) {
-      const int oct = c ^ mask;
-      const int cx = 2 * x + (oct & 1), cy = 2 * y + ((oct >> 1) & 1),
-                cz = 2 * z + ((oct >> 2) & 1);
-      if (cx < cd.x && cy < cd.y && cz < cd.z) stack[top++] = pack(cl, cx, cy, cz);
+    const int cdim[3] = {cd.x, cd.y, cd.z};
+    const float side = float(tree.leafSize << cl);
+    float lo[3][2], hi[3][2], tNear[3][2], tFar[3][2], enter[3][2], exit[3][2], farSq[3][2];
+    bool exists[3][2], inside[3][2];
+#pragma unroll
+    for (int a = 0; a < 3; ++a) {
+      const float base = float(2 * ec[a]) * side;
+      lo[a][0] = base;
+      hi[a][0] = lo[a][1] = base + side < last[a] ? base + side : last[a];
+      hi[a][1] = base + 2 * side < last[a] ? base + 2 * side : last[a];
+      exists[a][0] = true;
+      exists[a][1] = 2 * ec[a] + 1 < cdim[a];
+#pragma unroll
+      for (int h = 0; h < 2; ++h) {
+        if (flat[a]) {
+          tNear[a][h] = -inf;
+          tFar[a][h] = inf;
+        } else {
+          const float ta = (lo[a][h] - o[a]) * inv[a], tb = (hi[a][h] - o[a]) * inv[a];
+          tNear[a][h] = ta < tb ? ta : tb;
+          tFar[a][h] = ta < tb ? tb : ta;
+        }
+        if constexpr (Dilation::kConstant) {
+          const float g = dilation.axis(a);
+          enter[a][h] = tNear[a][h] - g * absInv[a];
+          exit[a][h] = tFar[a][h] + g * absInv[a];
+          inside[a][h] = !flat[a] || (o[a] >= lo[a][h] - g && o[a] <= hi[a][h] + g);
+          farSq[a][h] = 0;
+        } else {
+          farSq[a][h] = dilation.farSquared(a, lo[a][h], hi[a][h]);
+          enter[a][h] = exit[a][h] = 0;
+          inside[a][h] = true;
+        }
+      }
     }
+    const float2* ranges = tree.nodes + tree.levelOffset[cl];
+    StackEntry kids[8];
+    int n = 0;
+    for (int jz = 0; jz < 2; ++jz) {
+      const int hz = jz ^ hmask[2];
+      if (!exists[2][hz]) continue;
+      const int cz = 2 * ec[2] + hz;
+      for (int jy = 0; jy < 2; ++jy) {
+        const int hy = jy ^ hmask[1];
+        if (!exists[1][hy]) continue;
+        const int cy = 2 * ec[1] + hy;
+        const float2* row =
+            ranges + ((unsigned long long)cz * unsigned(cd.y) + unsigned(cy)) * unsigned(cd.x);
+        for (int jx = 0; jx < 2; ++jx) {
+          const int hx = jx ^ hmask[0];
+          if (!exists[0][hx]) continue;
+          const int cx = 2 * ec[0] + hx;
+          const float2 range = __ldg(row + cx);
+          if (!needed(table, range)) continue;
+          float t0 = e.t0, t1 = e.t1;
+          if constexpr (Dilation::kConstant) {
+            t0 = maxOf(t0, enter[0][hx], enter[1][hy], enter[2][hz]);
+            t1 = minOf(t1, exit[0][hx], exit[1][hy], exit[2][hz]);
+            if (anyFlat && !(inside[0][hx] && inside[1][hy] && inside[2][hz])) continue;
+          } else {
+            const float r = dilation.radius(farSq[0][hx] + farSq[1][hy] + farSq[2][hz]);
+            const float gx = r * dilation.invSpacing.x + dilation.delta;
+            const float gy = r * dilation.invSpacing.y + dilation.delta;
+            const float gz = r * dilation.invSpacing.z + dilation.delta;
+            t0 = maxOf(t0, tNear[0][hx] - gx * absInv[0], tNear[1][hy] - gy * absInv[1],
+                       tNear[2][hz] - gz * absInv[2]);
+            t1 = minOf(t1, tFar[0][hx] + gx * absInv[0], tFar[1][hy] + gy * absInv[1],
+                       tFar[2][hz] + gz * absInv[2]);
+            if (anyFlat) {
+              const float g[3] = {gx, gy, gz};
+              const int hh[3] = {hx, hy, hz};
+              bool in = true;
+              for (int a = 0; a < 3; ++a) {
+                in = in &&
+                     (!flat[a] || (o[a] >= lo[a][hh[a]] - g[a] && o[a] <= hi[a][hh[a]] + g[a]));
+              }
+              if (!in) continue;
+            }
+          }
+          if (!(t0 <= t1)) continue;
+          if (cl == 0) {
+            emit(t0, t1);
+            continue;
+          }
+          kids[n++] = StackEntry{packEntry(cl, fullyNeeded(table, range), cx, cy, cz), t0, t1};
+        }
+      }
+    }
+    for (int i = n - 1; i >= 0; --i)
+      stack[top++] = kids[i];
   }
-  return visited;
 }
 
 // --- worklist_builder.cpp ---------------------------------------------------------------------
@@ -288,20 +409,6 @@ __device__ float roundingAllowance(core::Vec3 o, core::Int3 d) {
 __device__ IndexRay indexRayOf(const core::Ray& world, const core::FrameParams& f) {
   const core::Ray r = core::toIndexSpace(world, f.volumeOrigin, f.invSpacing);
   return IndexRay{r.origin, r.dir};
-}
-
-__device__ int2 regionHull(const core::FrameParams& f, core::PixelRect p) {
-  float t0 = kFar, t1 = -kFar;
-  for (int y = p.y0; y < p.y1; ++y) {
-    for (int x = p.x0; x < p.x1; ++x) {
-      const core::PixelRay r = core::setupPixelRay(f, x, y);
-      if (core::isEmpty(r.box)) continue;
-      t0 = fminf(t0, r.box.t0);
-      t1 = fmaxf(t1, r.box.t1);
-    }
-  }
-  if (t0 > t1) return make_int2(1, 0);
-  return snapOutward(t0, t1, f.march.dt);
 }
 
 __device__ void traceRegionBeam(const DeviceOctree& tree, const DeviceRangeTable& table,
@@ -356,8 +463,7 @@ __global__ void __launch_bounds__(kBuildThreads)
     const float dt = f.march.dt;
     const float pad = f.march.mode == core::Mode::Iso ? dt : 0.0f;
     int n = 0;
-    const int2 hull = p.empty() ? make_int2(1, 0) : regionHull(f, p);
-    if (hull.x <= hull.y) {
+    if (!p.empty()) {  // a region whose rays all miss gets no list from the traversal itself
       traced = 1;
       const core::Ray centre =
           core::generateRay(f.camera, 0.5f * float(p.x0 + p.x1), 0.5f * float(p.y0 + p.y1));
@@ -375,7 +481,6 @@ __global__ void __launch_bounds__(kBuildThreads)
           }
         }
       }
-      set.clip(hull);
       set.cap(cap);
       n = set.n;
       // measureCoverage on the centre ray.
@@ -422,7 +527,8 @@ __global__ void compactKernel(const core::RaySegment* scratch, const uint32_t* b
 
 }  // namespace
 
-RangeTableUpload makeRangeTable(const core::Vec4* table, int size, const core::MarchParams& m) {
+RangeTableUpload makeRangeTable(const core::Vec4* table, int size, const core::MarchParams& m,
+                                float valueMagnitude) {
   if (!table || size < 2) {
     throw Error(ErrorKind::Usage,
                 "GPU stage 1: table size: expected >= 2, found " + std::to_string(size));
@@ -433,6 +539,7 @@ RangeTableUpload makeRangeTable(const core::Vec4* table, int size, const core::M
   t.windowLo = m.windowLo;
   t.windowInvWidth = m.windowInvWidth;
   t.iso = m.isoValue;
+  t.eps = 1e-5f * (std::isfinite(valueMagnitude) && valueMagnitude > 1.0f ? valueMagnitude : 1.0f);
   t.prefix.assign(size_t(size) + 1, 0);
   t.firstVisible = size;
   for (int i = 0; i < size; ++i) {
@@ -531,6 +638,7 @@ GpuBuildResult GpuWorklistBuilder::build(const core::FrameParams& f, const Range
   dt.windowLo = table.windowLo;
   dt.windowInvWidth = table.windowInvWidth;
   dt.iso = table.iso;
+  dt.eps = table.eps;
 
   m.scratch.resize(std::max<size_t>(size_t(rc) * size_t(cap), 1));
   m.segments.resize(std::max<size_t>(size_t(rc) * size_t(cap), 1));

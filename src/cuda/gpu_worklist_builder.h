@@ -1,10 +1,10 @@
 // Stage 1 on the GPU (the modern alternative to the seed's CPU stage): one thread per region
 // traverses the min-max octree, uploaded once per volume, with the same arithmetic as
-// src/accel/worklist_builder.cpp (corner rays or the conservative region beam, lattice snapping,
-// union, clipping to the region's hull, capping by merging the smallest gaps), and writes the
-// flat layout of core/worklist.h on the device. A region's list is the CPU builder's list
-// whenever it has at most kMaxOpenSpans disjoint spans before clipping; beyond that the
-// smallest gaps are merged early, which only adds samples (still conservative).
+// src/accel/worklist_builder.cpp (corner rays or the conservative region beam, the same
+// children-at-once traversal, lattice snapping, union, capping by merging the smallest gaps),
+// and writes the flat layout of core/worklist.h on the device. A region's list is the CPU
+// builder's list whenever it has at most kMaxOpenSpans disjoint spans before capping; beyond
+// that the smallest gaps are merged early, which only adds samples (still conservative).
 // The interface is free of CUDA headers (the api layer compiles it with the host compiler).
 #pragma once
 
@@ -38,9 +38,12 @@ struct RangeTableUpload {
   int firstVisible = 0;
   core::Mode mode = core::Mode::Dvr;
   float windowLo = 0, windowInvWidth = 1, iso = 0;
+  float eps = 1e-5f;  // ranges widened by it (accel::OpacityRangeTable::epsilon())
 };
-// The same visibility rule as accel::OpacityRangeTable::build.
-RangeTableUpload makeRangeTable(const core::Vec4* table, int size, const core::MarchParams& m);
+// The same visibility rule and widening as accel::OpacityRangeTable::build; valueMagnitude as
+// there (MinMaxOctree::finiteMagnitude()).
+RangeTableUpload makeRangeTable(const core::Vec4* table, int size, const core::MarchParams& m,
+                                float valueMagnitude = 1.0f);
 
 enum class GpuEssMode { Corners, Conservative };
 

@@ -55,7 +55,8 @@ Image singleShotWithWholeFrameLists(const Scene& s, const cuda::KernelOptions& k
   const core::FrameParams f = makeFrameParams(*s.volume, s.camera, s.tf, s.options);
   const std::vector<core::Vec4> table = bakeTransferTable(s.tf, s.options);
   const accel::MinMaxOctree tree = accel::MinMaxOctree::build(*s.volume);
-  const auto ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march);
+  const auto ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march,
+                                                      tree.finiteMagnitude());
   accel::WorklistBuildOptions wo;
   wo.mode = s.options.ess;
   accel::Worklist w;
@@ -167,7 +168,8 @@ void compareGpuAndCpuLists(const Volume& v, const Camera& cam, RenderOptions o, 
   const core::FrameParams f = makeFrameParams(v, cam, tf, o);
   const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
   const accel::MinMaxOctree tree = accel::MinMaxOctree::build(v);
-  const auto ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march);
+  const auto ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march,
+                                                      tree.finiteMagnitude());
   accel::WorklistBuildOptions wo;
   wo.mode = ess;
   accel::Worklist cpu;
