@@ -8,13 +8,16 @@
 // The interface is free of CUDA headers (the api layer compiles it with the host compiler).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/frame.h"
 #include "core/worklist.h"
+#include "volcast/error.h"
 
 namespace volcast::cuda {
 
@@ -42,8 +45,31 @@ struct RangeTableUpload {
 };
 // The same visibility rule and widening as accel::OpacityRangeTable::build; valueMagnitude as
 // there (MinMaxOctree::finiteMagnitude()).
-RangeTableUpload makeRangeTable(const core::Vec4* table, int size, const core::MarchParams& m,
-                                float valueMagnitude = 1.0f);
+inline RangeTableUpload makeRangeTable(const core::Vec4* table, int size,
+                                       const core::MarchParams& m, float valueMagnitude = 1.0f) {
+  if (!table || size < 2) {
+    throw Error(ErrorKind::Usage,
+                "GPU stage 1: table size: expected >= 2, found " + std::to_string(size));
+  }
+  RangeTableUpload t;
+  t.size = size;
+  t.mode = m.mode;
+  t.windowLo = m.windowLo;
+  t.windowInvWidth = m.windowInvWidth;
+  t.iso = m.isoValue;
+  t.eps = 1e-5f * (std::isfinite(valueMagnitude) && valueMagnitude > 1.0f ? valueMagnitude : 1.0f);
+  t.prefix.assign(size_t(size) + 1, 0);
+  t.firstVisible = size;
+  for (int i = 0; i < size; ++i) {
+    const core::Vec4 e = table[i];
+    const bool visible = m.mode == core::Mode::Mip
+                             ? (e.x != 0.0f || e.y != 0.0f || e.z != 0.0f || e.w != 0.0f)
+                             : e.w > 0.0f;
+    t.prefix[size_t(i) + 1] = t.prefix[size_t(i)] + (visible ? 1 : 0);
+    if (visible && t.firstVisible == size) t.firstVisible = i;
+  }
+  return t;
+}
 
 enum class GpuEssMode { Corners, Conservative };
 
