@@ -14,6 +14,7 @@
 namespace volcast {
 
 enum class Backend { Cpu, Cuda, Auto };
+struct GpuMemoryOptions;  // volcast/gpu_memory.h
 
 struct RenderStats {
   double totalMs = 0;    // wall time of render()
@@ -33,6 +34,9 @@ class Renderer {
   // Auto: CUDA when a device is present, else the CPU. Throws Error when Cuda is asked for and
   // is not available.
   static std::unique_ptr<Renderer> create(Backend backend = Backend::Auto);
+  // With a GPU memory budget: the CUDA renderer keeps the volume in core when it fits and
+  // renders it from bricks when it does not (volcast/gpu_memory.h); the CPU ignores it.
+  static std::unique_ptr<Renderer> create(Backend backend, const GpuMemoryOptions& memory);
 
   // Prepares per-volume data (octree, device upload). The volume must outlive the renderer.
   virtual void setVolume(std::shared_ptr<const Volume> volume) = 0;

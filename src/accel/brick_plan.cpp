@@ -51,6 +51,20 @@ BrickRanges BrickRanges::fromOctree(const MinMaxOctree& tree, const core::BrickL
   return r;
 }
 
+BrickBudget brickBudgetFor(uint64_t budgetBytes, const core::BrickLayout& layout,
+                           uint64_t voxelBytes) {
+  BrickBudget b;
+  b.slotBytes = uint64_t(layout.storedVoxels()) * voxelBytes;
+  b.tableBytes = uint64_t(layout.brickCount()) * 9;
+  b.minimumBytes = b.tableBytes + 3 * b.slotBytes;
+  b.stagingBytes = std::clamp<uint64_t>(budgetBytes / 8, b.slotBytes, uint64_t(64) << 20);
+  const uint64_t fixed = b.tableBytes + 2 * b.stagingBytes;
+  if (budgetBytes < fixed + b.slotBytes)
+    return BrickBudget{0, 0, b.slotBytes, b.tableBytes, b.minimumBytes};
+  b.slots = uint32_t(std::min<uint64_t>((budgetBytes - fixed) / b.slotBytes, core::kMaxBrickSlots));
+  return b;
+}
+
 bool boxMeetsFrustum(const core::CameraFrame& c, core::Vec3 lo, core::Vec3 hi) {
   const D3 eye = d3(c.eye), right = d3(c.right), up = d3(c.up), fwd = d3(c.forward);
   const double mx = 4.0 * c.aspect / c.width, my = 4.0 / c.height;

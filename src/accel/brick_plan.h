@@ -52,6 +52,20 @@ bool boxMeetsFrustum(const core::CameraFrame& camera, core::Vec3 lo, core::Vec3 
 uint32_t brickVisibilityKey(const core::BrickLayout& layout, const core::FrameParams& frame,
                             core::Int3 b);
 
+// How a GPU memory budget splits into pool slots, per-brick tables (entry, constant, request
+// flag: 9 bytes a brick) and two staging buffers (an eighth of the budget each, at least one
+// brick, at most 64 MiB): slots * slotBytes + tables + 2 * staging <= budget. slots is 0 when not
+// even one brick fits; minimumBytes is the smallest budget that holds one.
+struct BrickBudget {
+  uint32_t slots = 0;
+  uint64_t stagingBytes = 0;
+  uint64_t slotBytes = 0;
+  uint64_t tableBytes = 0;
+  uint64_t minimumBytes = 0;
+};
+BrickBudget brickBudgetFor(uint64_t budgetBytes, const core::BrickLayout& layout,
+                           uint64_t voxelBytes);
+
 BrickNeeds planBrickNeeds(const core::BrickLayout& layout, const BrickRanges& ranges,
                           const OpacityRangeTable& table, const core::FrameParams& frame,
                           int threads = 0);

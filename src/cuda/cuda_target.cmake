@@ -8,3 +8,6 @@ option(VOLCAST_CUDA_RESOURCE_USAGE "Print registers, shared memory and spills of
 if(VOLCAST_CUDA_RESOURCE_USAGE)
   target_compile_options(volcast_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--resource-usage>)
 endif()
+# The bricked strict kernel (issue 7) likewise: the out-of-core path's CPU-exact check.
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/brick_kernel_strict.cu PROPERTIES
+                            COMPILE_OPTIONS "--fmad=false")
