@@ -8,7 +8,9 @@
 
 #include "arg_parsing.h"
 #include "commands.h"
+#include "mapped_source.h"
 #include "volcast/error.h"
+#include "volcast/gpu_memory.h"
 #include "volcast/io.h"
 #include "volcast/renderer.h"
 #include "volume_source.h"
@@ -27,6 +29,8 @@ struct RenderArgs {
   float step = 0.5f, termination = 0.99f, fov = 30.0f;
   int threads = 0, bits = 8, k = 4;
   bool jitter = false, noShading = false, ortho = false, stats = false;
+  std::string gpuMemoryBudget = "auto";  // out of core (issue 7)
+  bool mmap = false;
 };
 
 std::string presetList() {
@@ -86,9 +90,12 @@ int runRender(const RenderArgs& a) {
     if (!(w[1] > w[0])) throw Error(ErrorKind::Usage, "--window: expected lo,hi with hi > lo");
     tf.window = std::pair<float, float>{float(w[0]), float(w[1])};
   }
-  std::unique_ptr<Renderer> renderer = Renderer::create(parseBackend(a.backend));
+  GpuMemoryOptions memory;
+  memory.budgetBytes = parseGpuMemoryBudget(a.gpuMemoryBudget);
+  memory.threads = a.threads;
+  std::unique_ptr<Renderer> renderer = Renderer::create(parseBackend(a.backend), memory);
 
-  std::shared_ptr<Volume> volume = loadVolumeSource(a.source);
+  std::shared_ptr<Volume> volume = a.mmap ? mapVolumeSource(a.source) : loadVolumeSource(a.source);
   if (o.mode == RenderMode::Iso) {
     // Default iso value: the middle of the TF window.
     const auto [lo, hi] = tf.resolveWindow(*volume);
@@ -108,6 +115,11 @@ int runRender(const RenderArgs& a) {
                                 : stats.device;
   std::printf("wrote %s\n  image %dx%d, backend %s (%s), render %.1f ms\n", path.c_str(), o.width,
               o.height, stats.backend.c_str(), where.c_str(), stats.totalMs);
+  if (const ResidencyReport* r = residencyOf(*renderer)) {
+    std::printf("  %s\n", r->describe().c_str());
+    const BrickedFrameReport* b = lastBrickedFrame(*renderer);
+    if (b && a.stats) std::printf("  %s\n", b->describe().c_str());
+  }
   if (a.stats) {
     std::printf(
         "  volume %s %lldx%lldx%lld %s; samples %llu (%.1f M/s); stage 1 %.2f ms, stage 2 %.2f "
@@ -166,6 +178,14 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--bits", args->bits, "PNG bit depth 8 (sRGB) or 16 (linear)")
       ->check(CLI::IsMember({8, 16}));
   cmd->add_flag("--stats", args->stats, "Print samples and stage times");
+  cmd->add_option("--gpu-memory-budget", args->gpuMemoryBudget,
+                  "GPU backend: bytes for the volume on the GPU (e.g. 8G, 512M) or auto (a "
+                  "fraction of the free memory); a volume that does not fit is rendered from "
+                  "bricks, and the output says so")
+      ->capture_default_str();
+  cmd->add_flag("--mmap", args->mmap,
+                "Memory-map the raw or NRRD file read-only instead of loading it (volumes "
+                "larger than host memory; bricks are read on demand)");
   cmd->callback([&action, args] { action = [args] { return runRender(*args); }; });
 }
 

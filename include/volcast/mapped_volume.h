@@ -1,0 +1,28 @@
+// Volumes larger than host memory: a raw or NRRD file's voxels memory-mapped read-only and
+// wrapped as a Volume without reading them. The kernel brings pages in when something reads
+// them (a brick being packed for the GPU, the octree built once) and may drop them again, so the
+// file can be larger than RAM. A read-only shared mapping is never charged against the memory
+// commit limit (a private writable one is, and fails for files larger than RAM + swap).
+//
+// Only what can be used in place maps: raw encoding; u8, u16, i16 or f32 voxels; little-endian
+// (or one-byte) data; voxels starting at an offset aligned to their size; for NRRD, axis-aligned
+// space directions with positive spacings. Anything else is refused with a message naming the
+// field (load the file normally instead). The volume must not be written to.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "volcast/io.h"
+#include "volcast/volume.h"
+
+namespace volcast {
+
+// A headerless raw file: its size must equal headerBytes + dims x voxel size.
+Volume mapRawVolume(const std::string& path, const RawParams& params);
+// An NRRD file (.nrrd with its data attached, or a .nhdr naming a detached data file).
+Volume mapNrrdVolume(const std::string& path);
+// .nrrd/.nhdr by name; anything else as raw, which needs `raw`.
+Volume mapVolumeFile(const std::string& path, const std::optional<RawParams>& raw);
+
+}  // namespace volcast
