@@ -9,3 +9,9 @@ set_target_properties(bench_cuda_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CM
 target_link_libraries(bench_cuda_render PRIVATE volcast_bench_ceiling volcast_cuda volcast::volcast
                       volcast_testing nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                       volcast_warnings)
+
+# Out-of-core rendering (issue 7): in-core vs bricked, upload bandwidth, a large mmap'd volume.
+add_executable(bench_cuda_ooc ooc_bench.cpp)
+set_target_properties(bench_cuda_ooc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(bench_cuda_ooc PRIVATE volcast_cuda volcast::volcast volcast_testing
+                      nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX volcast_warnings)
