@@ -312,6 +312,11 @@ int runBench(const Args& a) {
   }
   out["device"] = device;
   out["pinned_h2d_GBps"] = ceiling;
+  // Written after every section, so a run cut short keeps what it measured.
+  auto save = [&]() {
+    if (a.json.empty()) return;
+    std::ofstream(a.json) << out.dump(2) << "\n";
+  };
   std::printf("device: %s\ndate: %s\ncommand: %s\n", device.c_str(), date, a.command.c_str());
   std::printf("pinned host-to-device cudaMemcpy ceiling (256 MiB, best of 5): %.2f GB/s\n\n",
               ceiling);
@@ -359,6 +364,8 @@ int runBench(const Args& a) {
     }
     std::printf("  %s\n", residencyOf(*bricked)->describe().c_str());
   }
+  out["series"] = series;
+  save();
 
   // 3. A volume >= 4x the budget.
   {
@@ -390,6 +397,7 @@ int runBench(const Args& a) {
     }
   }
   out["series"] = series;
+  save();
 
   // 4. The really large volume, from disk through a read-only mapping.
   if (a.large) {
@@ -460,6 +468,8 @@ int runBench(const Args& a) {
       L["first_frame"] = lastBrickedFrame(*bricked)->describe();
       L["budget_bytes"] = budget;
       L["residency"] = rep->describe();
+      out["large"] = L;
+      save();
       const Image last = brImg;
       bricked.reset();
       // The same frame in core, when the card holds the whole volume: the images must agree.
@@ -484,10 +494,8 @@ int runBench(const Args& a) {
     out["large"] = L;
   }
 
-  if (!a.json.empty()) {
-    std::ofstream(a.json) << out.dump(2) << "\n";
-    std::printf("wrote %s\n", a.json.c_str());
-  }
+  save();
+  if (!a.json.empty()) std::printf("wrote %s\n", a.json.c_str());
   return 0;
 }
 

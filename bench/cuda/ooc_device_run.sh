@@ -14,6 +14,8 @@ export VOLCAST_DATA_DIR=$PWD/data
 log() { echo "== $*" | tee -a "$OUT/summary.log"; }
 t_start=$(date +%s)
 elapsed() { echo "$(( $(date +%s) - t_start ))s"; }
+# The device tool allows 600 s per call: every stage gets at most what is left of ~580 s.
+left() { local l=$(( 580 - ($(date +%s) - t_start) )); [ "$l" -gt "$1" ] && l=$1; [ "$l" -lt 5 ] && l=5; echo "$l"; }
 
 {
   date -u
@@ -35,7 +37,7 @@ for stage in $stages; do
       [ -e /usr/lib/x86_64-linux-gnu/libgtest.a ] || [ -e /usr/lib/libgtest.a ] ||
         gtest_flag="-DVOLCAST_GTEST_SOURCE_DIR=$PWD/googletest"
       if cmake --preset gpu -G Ninja $gtest_flag >"$OUT/build.log" 2>&1 &&
-        timeout 420 cmake --build build/gpu -j"$(nproc)" --target volcast_gpu_tests bench_cuda_ooc \
+        timeout $(left 330) cmake --build build/gpu -j"$(nproc)" --target volcast_gpu_tests bench_cuda_ooc \
           volcast_cli >>"$OUT/build.log" 2>&1; then
         log "build ok ($(elapsed))"
       else
@@ -46,7 +48,7 @@ for stage in $stages; do
       ;;
     tests)
       log "ooc gpu tests ($(elapsed))"
-      timeout 240 $bin/tests/volcast_gpu_tests --gtest_filter='Ooc*' >"$OUT/ooc_gpu_tests.log" 2>&1
+      timeout $(left 200) $bin/tests/volcast_gpu_tests --gtest_filter='Ooc*' >"$OUT/ooc_gpu_tests.log" 2>&1
       rc=$?
       log "ooc gpu tests rc=$rc: $(grep -cE '^\[       OK \]' "$OUT/ooc_gpu_tests.log") ok, $(grep -cE '^\[  FAILED  \].*ms\)$' "$OUT/ooc_gpu_tests.log") failed, $(grep -cE '^\[  SKIPPED \].*ms\)$' "$OUT/ooc_gpu_tests.log") skipped ($(elapsed))"
       grep -E '^\[  FAILED  \]|Failure|rror' "$OUT/ooc_gpu_tests.log" | head -30 | tee -a "$OUT/summary.log"
@@ -55,7 +57,7 @@ for stage in $stages; do
       grep '^OOC texture' "$OUT/ooc_gpu_tests.log" | sort -g -k4 | head -2 | tee -a "$OUT/summary.log"
       grep '^OOC ramp' "$OUT/ooc_gpu_tests.log" | tee -a "$OUT/summary.log"
       # Not broken: the in-core GPU tests (quick subset).
-      timeout 60 $bin/tests/volcast_gpu_tests --gtest_filter='CudaBackend.*:CudaParity.SheppLoganU8' \
+      timeout $(left 60) $bin/tests/volcast_gpu_tests --gtest_filter='CudaBackend.*:CudaParity.SheppLoganU8' \
         >"$OUT/incore_gpu_tests.log" 2>&1
       log "in-core gpu tests rc=$?: $(grep -cE '^\[       OK \]' "$OUT/incore_gpu_tests.log") ok, $(grep -cE '^\[  FAILED  \].*ms\)$' "$OUT/incore_gpu_tests.log") failed"
       ;;
@@ -83,7 +85,11 @@ for stage in $stages; do
       log "bench (large volume ${large} GiB; $(elapsed))"
       largeArgs="--large-gib $large"
       [ "$large" -ge 1 ] || largeArgs="--no-large"
-      timeout 330 $bin/bin/bench_cuda_ooc --json "$OUT/ooc_bench.json" $largeArgs \
+      if [ "$(left 1000)" -lt 200 ]; then
+        largeArgs="--no-large"
+        log "less than 200 s left: the large on-disk volume is skipped (run: bash $0 bench)"
+      fi
+      timeout $(left 400) $bin/bin/bench_cuda_ooc --json "$OUT/ooc_bench.json" $largeArgs \
         ${OOC_BENCH_ARGS:-} >"$OUT/ooc_bench.log" 2>&1
       log "bench rc=$? ($(elapsed))"
       tee -a "$OUT/summary.log" <"$OUT/ooc_bench.log"
