@@ -182,6 +182,7 @@ int main(int argc, char** argv) {
                               {"image", {args.size, args.size}},
                               {"step_voxels", args.step},
                               {"jitter", true},
+                              {"ess", "none"},  // the no-skip baseline (RenderOptions' default)
                               {"warmup_frames", 1},
                               {"reps", args.reps},
                               {"runs", runs}};
