@@ -8,7 +8,9 @@
 
 #include "arg_parsing.h"
 #include "commands.h"
+#include "mapped_source.h"
 #include "volcast/error.h"
+#include "volcast/gpu_memory.h"
 #include "volcast/io.h"
 #include "volcast/renderer.h"
 #include "volume_source.h"
@@ -23,10 +25,14 @@ struct RenderArgs {
   std::string tf;  // empty: "phantom" for the built-in demo volume, else "ct-soft-bone"
   std::string window, size = "512x512", camera = "30,20", background, light;
   std::string mode = "dvr", backend = "auto", ess = "conservative";
+  std::string essOn = "auto", schedule = "pipelined", timeline;  // the GPU pipeline
+  int unitTiles = 0, workers = 0;
   double iso = std::numeric_limits<double>::quiet_NaN();
   float step = 0.5f, termination = 0.99f, fov = 30.0f;
   int threads = 0, bits = 8, k = 4;
   bool jitter = false, noShading = false, ortho = false, stats = false;
+  std::string gpuMemoryBudget = "auto";  // out of core (issue 7)
+  bool mmap = false;
 };
 
 std::string presetList() {
@@ -63,6 +69,18 @@ int runRender(const RenderArgs& a) {
                 "--ess: expected none|corners|conservative, found '" + a.ess + "'");
   }
   o.ess = *ess;
+  const auto essOn = parseEssPlacement(a.essOn);
+  if (!essOn)
+    throw Error(ErrorKind::Usage, "--ess-on: expected cpu|gpu|auto, found '" + a.essOn + "'");
+  o.streaming.essOn = *essOn;
+  const auto schedule = parseStreamSchedule(a.schedule);
+  if (!schedule) {
+    throw Error(ErrorKind::Usage,
+                "--schedule: expected pipelined|serial, found '" + a.schedule + "'");
+  }
+  o.streaming.schedule = *schedule;
+  o.streaming.unitTiles = a.unitTiles;
+  o.streaming.workers = a.workers;
   if (!a.background.empty()) {
     const auto b = parseNumberList("--background", a.background, 3, 4);
     o.background = {float(b[0]), float(b[1]), float(b[2]), b.size() > 3 ? float(b[3]) : 1.0f};
@@ -86,9 +104,12 @@ int runRender(const RenderArgs& a) {
     if (!(w[1] > w[0])) throw Error(ErrorKind::Usage, "--window: expected lo,hi with hi > lo");
     tf.window = std::pair<float, float>{float(w[0]), float(w[1])};
   }
-  std::unique_ptr<Renderer> renderer = Renderer::create(parseBackend(a.backend));
+  GpuMemoryOptions memory;
+  memory.budgetBytes = parseGpuMemoryBudget(a.gpuMemoryBudget);
+  memory.threads = a.threads;
+  std::unique_ptr<Renderer> renderer = Renderer::create(parseBackend(a.backend), memory);
 
-  std::shared_ptr<Volume> volume = loadVolumeSource(a.source);
+  std::shared_ptr<Volume> volume = a.mmap ? mapVolumeSource(a.source) : loadVolumeSource(a.source);
   if (o.mode == RenderMode::Iso) {
     // Default iso value: the middle of the TF window.
     const auto [lo, hi] = tf.resolveWindow(*volume);
@@ -108,6 +129,11 @@ int runRender(const RenderArgs& a) {
                                 : stats.device;
   std::printf("wrote %s\n  image %dx%d, backend %s (%s), render %.1f ms\n", path.c_str(), o.width,
               o.height, stats.backend.c_str(), where.c_str(), stats.totalMs);
+  if (const ResidencyReport* r = residencyOf(*renderer)) {
+    std::printf("  %s\n", r->describe().c_str());
+    const BrickedFrameReport* b = lastBrickedFrame(*renderer);
+    if (b && a.stats) std::printf("  %s\n", b->describe().c_str());
+  }
   if (a.stats) {
     std::printf(
         "  volume %s %lldx%lldx%lld %s; samples %llu (%.1f M/s); stage 1 %.2f ms, stage 2 %.2f "
@@ -116,6 +142,28 @@ int runRender(const RenderArgs& a) {
         (long long)volume->dims().z, std::string(toString(volume->type())).c_str(),
         (unsigned long long)stats.samples, stats.samples / (stats.stage2Ms * 1e3), stats.stage1Ms,
         stats.stage2Ms);
+    const StreamingStats& p = stats.streaming;
+    if (!p.schedule.empty() && p.schedule != "single-shot") {
+      std::printf(
+          "  pipeline: stage 1 on %s (%s%s), %d units of %d tiles (%d launched), %d workers, "
+          "k=%d\n  stage 1 %.2f ms wall (%.2f ms summed), stage 2 %.2f ms, copies %.3f ms, "
+          "image %.3f ms\n  GPU waiting for work lists %.3f ms, overlap %.0f%%, skipped %.1f%%\n",
+          p.essOn.c_str(), p.schedule.c_str(), p.reused ? ", lists reused" : "", p.units,
+          p.unitTiles, p.unitsLaunched, p.workers, p.regionSize, p.stage1WallMs, p.stage1CpuMs,
+          p.stage2Ms, p.copyMs, p.downloadMs, p.gpuWaitMs, 100.0 * p.overlapFraction,
+          100.0 * stats.skippedFraction);
+    }
+  }
+  if (!a.timeline.empty()) {
+    const bool csv = a.timeline.size() >= 4 && a.timeline.substr(a.timeline.size() - 4) == ".csv";
+    std::FILE* out = std::fopen(a.timeline.c_str(), "wb");
+    if (!out) throw Error(ErrorKind::Runtime, "--timeline: cannot write " + a.timeline);
+    const std::string text = csv ? stats.streaming.timelineCsv() : stats.streaming.timelineJson();
+    const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
+    if (std::fclose(out) != 0 || !ok) {
+      throw Error(ErrorKind::Runtime, "--timeline: writing " + a.timeline + " failed");
+    }
+    std::printf("wrote %s\n", a.timeline.c_str());
   }
   return 0;
 }
@@ -163,9 +211,29 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   cmd->add_option("--k", args->k, "Region size k: work lists per k x k pixels")
       ->capture_default_str();
+  cmd->add_option("--ess-on", args->essOn, "GPU backend: where stage 1 runs: cpu | gpu | auto")
+      ->capture_default_str();
+  cmd->add_option("--schedule", args->schedule,
+                  "GPU backend, stage 1 on the CPU: pipelined | serial (baseline)")
+      ->capture_default_str();
+  cmd->add_option("--unit-tiles", args->unitTiles,
+                  "GPU pipeline: tiles per streamed unit (0 = automatic)")
+      ->capture_default_str();
+  cmd->add_option("--workers", args->workers, "GPU pipeline: stage-1 threads (0 = automatic)")
+      ->capture_default_str();
+  cmd->add_option("--timeline", args->timeline,
+                  "GPU pipeline: write the per-unit timeline (.json, or .csv)");
   cmd->add_option("--bits", args->bits, "PNG bit depth 8 (sRGB) or 16 (linear)")
       ->check(CLI::IsMember({8, 16}));
   cmd->add_flag("--stats", args->stats, "Print samples and stage times");
+  cmd->add_option("--gpu-memory-budget", args->gpuMemoryBudget,
+                  "GPU backend: bytes for the volume on the GPU (e.g. 8G, 512M) or auto (a "
+                  "fraction of the free memory); a volume that does not fit is rendered from "
+                  "bricks, and the output says so")
+      ->capture_default_str();
+  cmd->add_flag("--mmap", args->mmap,
+                "Memory-map the raw or NRRD file read-only instead of loading it (volumes "
+                "larger than host memory; bricks are read on demand)");
   cmd->callback([&action, args] { action = [args] { return runRender(*args); }; });
 }
 

@@ -5,6 +5,8 @@
 #include <optional>
 #include <string_view>
 
+#include "volcast/streaming.h"
+
 namespace volcast {
 
 enum class RenderMode { Dvr, Mip, Iso };
@@ -29,6 +31,11 @@ struct RenderOptions {
   int tileWidth = 32, tileHeight = 4;
   int threads = 0;       // CPU threads; 0 = all hardware threads
   int tableSize = 1024;  // entries in the baked TF table
+  // Axis-aligned clipping box in fractions of the sampled box per index axis (0 = the first
+  // voxel centre, 1 = the last); only samples inside it are taken.
+  std::array<float, 3> clipMin{0, 0, 0};
+  std::array<float, 3> clipMax{1, 1, 1};
+  StreamingOptions streaming;  // the GPU backend's pipeline (volcast/streaming.h)
 
   static constexpr int kMaxImageSide = 16384;
   // Throws Error(Usage) naming the field when a value is out of range.

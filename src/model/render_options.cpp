@@ -43,6 +43,15 @@ void RenderOptions::validate() const {
     const float len2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
     if (!std::isfinite(len2) || !(len2 > 0.0f)) bad("light direction", "a non-zero vector", len2);
   }
+  for (int i = 0; i < 3; ++i) {
+    const std::string axis = std::string("clip ") + "xyz"[i];
+    if (!(clipMin[i] >= 0.0f && clipMin[i] <= 1.0f)) bad(axis + " min", "in [0, 1]", clipMin[i]);
+    if (!(clipMax[i] >= 0.0f && clipMax[i] <= 1.0f)) bad(axis + " max", "in [0, 1]", clipMax[i]);
+    if (!(clipMin[i] < clipMax[i])) {
+      bad(axis + " max", "greater than the min " + std::to_string(clipMin[i]), clipMax[i]);
+    }
+  }
+  streaming.validate();
 }
 
 std::string_view toString(RenderMode m) noexcept {
