@@ -18,14 +18,14 @@
 namespace volcast {
 namespace {
 
-struct Run {
+struct CliRun {
   int exitCode = -1;
   std::string output;
 };
 
-Run runCli(const std::string& args) {
+CliRun runCli(const std::string& args) {
   const std::string cmd = std::string(VOLCAST_CLI_PATH) + " " + args + " 2>&1";
-  Run r;
+  CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -64,7 +64,7 @@ TEST(StreamBenchCli, WritesTheReportWithCpuFiguresAndNamesWhatIsMissing) {
   const std::string dir = testing::testOutputPath("stream_bench");
   std::filesystem::remove_all(dir);
   const std::string manifest = writeTinyDataset(dir, std::random_device{}());
-  const Run r = runCli("bench --no-procedural --datasets " + manifest +
+  const CliRun r = runCli("bench --no-procedural --datasets " + manifest +
                        " --experiments cpu,datasets --image 24 --frames 1 --cpu-frames 1 "
                        "--warmup 0 --out " +
                        dir + "/out");
@@ -99,7 +99,7 @@ TEST(StreamBenchCli, WritesTheReportWithCpuFiguresAndNamesWhatIsMissing) {
 TEST(StreamBenchCli, RefusesUnknownExperimentsAndBrokenManifests) {
   const std::string dir = testing::testOutputPath("stream_bench_bad");
   std::filesystem::create_directories(dir);
-  Run r = runCli("bench --no-procedural --experiments cpu,warp --out " + dir);
+  CliRun r = runCli("bench --no-procedural --experiments cpu,warp --out " + dir);
   EXPECT_EQ(r.exitCode, 1) << r.output;
   EXPECT_NE(r.output.find("'warp'"), std::string::npos) << r.output;
   const std::string manifest = dir + "/broken.txt";
