@@ -65,9 +65,9 @@ TEST(StreamBenchCli, WritesTheReportWithCpuFiguresAndNamesWhatIsMissing) {
   std::filesystem::remove_all(dir);
   const std::string manifest = writeTinyDataset(dir, std::random_device{}());
   const CliRun r = runCli("bench --no-procedural --datasets " + manifest +
-                       " --experiments cpu,datasets --image 24 --frames 1 --cpu-frames 1 "
-                       "--warmup 0 --out " +
-                       dir + "/out");
+                          " --experiments cpu,datasets --image 24 --frames 1 --cpu-frames 1 "
+                          "--warmup 0 --out " +
+                          dir + "/out");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("absent"), std::string::npos) << "the missing file is reported";
   const std::string json = slurp(dir + "/out/bench.json");
