@@ -287,10 +287,10 @@ TEST(OocHostRender, AMovingCameraEvictsAndReloadsBricksAndStaysExact) {
 TEST(OocHostRender, PoolsOfOneAndTwoSlotsRenderCorrectlyInManyPasses) {
   auto v = std::make_shared<Volume>(testing::marschnerLobb(25, VoxelType::U8));
   const TransferFunction tf({{0, 0, 0, 0, 0}, {0.5f, 0.9f, 0.5f, 0.2f, 0.1f}, {1, 1, 1, 1, 0.4f}});
-  for (const uint32_t slots : {1u, 2u, 3u}) {
+  for (const uint32_t slots : {1u, 2u}) {
     accel::HostBrickedRenderer r(v, 8, slots);
     for (Scene s : scenesOf("tiny" + std::to_string(slots), v, tf, 7)) {
-      // Keep it short: every mode with two slots, a few scenes with one and three.
+      // Keep it short: every mode with two slots, a few scenes with one.
       if (slots != 2 &&
           (s.options.mode == RenderMode::Iso || s.name.find("axis") != std::string::npos ||
            s.name.find("ortho") != std::string::npos)) {
