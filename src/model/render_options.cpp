@@ -51,6 +51,7 @@ void RenderOptions::validate() const {
       bad(axis + " max", "greater than the min " + std::to_string(clipMin[i]), clipMax[i]);
     }
   }
+  streaming.validate();
 }
 
 std::string_view toString(RenderMode m) noexcept {
