@@ -133,6 +133,31 @@ TEST(WebRenderService, FinalFramesEqualADirectRenderForEachClientsOwnCamera) {
   EXPECT_NE(fa->image, fb->image) << "two cameras, one image";
 }
 
+TEST(WebRenderService, ConservativeSkippingGivesTheSameFinalFrame) {
+  auto volume = std::make_shared<Volume>(testing::sparseBlobs(32, 6, 11));
+  std::vector<std::string> images;
+  for (EssMode ess : {EssMode::None, EssMode::Conservative}) {
+    RenderSettings settings;
+    settings.ess = ess;
+    RenderService service(volume, Renderer::create(Backend::Cpu), settings);
+    Sink sink;
+    ViewState view = smallView(25);
+    view.clipMin = {0.1f, 0, 0};  // the clip box narrows the skipping too
+    const uint64_t id = service.addClient(view, sink.deliver(), sink.report());
+    auto isFinal = [](const Received& r) { return r.header["final"].get<bool>(); };
+    while (!sink.waitFor(isFinal, 20ms)) {
+      ASSERT_TRUE(sink.waitFor([](const Received&) { return true; }));
+      service.frameSent(id);
+    }
+    images.push_back(sink.waitFor(isFinal)->image);
+  }
+  ASSERT_EQ(images.size(), 2u);
+  const Rgb8 none = decodePng(images[0]), skipped = decodePng(images[1]);
+  EXPECT_TRUE(std::any_of(none.pixels.begin(), none.pixels.end(), [](auto v) { return v > 20; }))
+      << "nothing visible: the comparison would prove nothing";
+  EXPECT_EQ(none.pixels, skipped.pixels);
+}
+
 TEST(WebRenderService, OneFrameInFlightAndTheNewestStateWins) {
   RenderService service(phantom(), Renderer::create(Backend::Cpu), {});
   Sink sink;

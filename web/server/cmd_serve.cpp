@@ -17,7 +17,7 @@ struct ServeArgs {
   VolumeSourceArgs source;
   std::string host = "127.0.0.1";
   int port = 8080;
-  std::string backend = "auto", tf = "ct-soft-bone";
+  std::string backend = "auto", tf = "ct-soft-bone", ess = "none";
   float step = 0.5f;
   int threads = 0, maxSide = 1024, maxClients = 32;
   double interactiveMs = 40, refineMs = 150;
@@ -32,6 +32,11 @@ Backend parseServeBackend(const std::string& s) {
 }
 
 int runServe(const ServeArgs& a) {
+  const auto ess = parseEssMode(a.ess);
+  if (!ess) {
+    throw Error(ErrorKind::Usage,
+                "--ess: expected none|corners|conservative, found '" + a.ess + "'");
+  }
   web::ViewState initial;
   initial.step = a.step;
   initial.tf = std::make_shared<const TransferFunction>(TransferFunction::fromSpec(a.tf));
@@ -54,6 +59,7 @@ int runServe(const ServeArgs& a) {
   settings.threads = a.threads;
   settings.interactiveTargetMs = a.interactiveMs;
   settings.refineDelayMs = a.refineMs;
+  settings.ess = *ess;
   auto service = std::make_shared<web::RenderService>(volume, std::move(renderer), settings);
   web::Server server(options, service, initial);
   std::printf("volcast serve: %s\n  volume %s, %s %s; backend %s (%s)\n  Ctrl-C stops it\n",
@@ -79,6 +85,9 @@ void addServeCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   cmd->add_option("--backend", args->backend, "cpu | cuda | auto")->capture_default_str();
   cmd->add_option("--threads", args->threads, "CPU threads (0 = all)")->capture_default_str();
+  cmd->add_option("--ess", args->ess,
+                  "Empty-space skipping: none | corners | conservative (where the backend has it)")
+      ->capture_default_str();
   cmd->add_option("--tf", args->tf, "Initial transfer function: a preset or a JSON file")
       ->capture_default_str();
   cmd->add_option("--step", args->step, "Initial sample distance in voxels")

@@ -189,6 +189,7 @@ void RenderService::produce(Job& job) {
     const Camera camera = makeCamera(*volume_, job.state);
     RenderOptions o = makeOptions(*volume_, job.state, job.scale, stepFactor);
     o.threads = settings_.threads;
+    o.ess = settings_.ess;
     const TransferFunction& tf = job.state.tf ? *job.state.tf : defaultTf_;
     const auto t0 = Clock::now();
     const Image image = renderer_->render(camera, tf, o, nullptr);

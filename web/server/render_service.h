@@ -32,7 +32,8 @@ struct RenderSettings {
   double refineDelayMs = 150;  // quiet time after interactive input before the final frame
   int jpegQuality = 85;
   int pngLevel = 1;
-  int threads = 0;  // CPU backend threads (0 = all)
+  int threads = 0;              // CPU backend threads (0 = all)
+  EssMode ess = EssMode::None;  // empty-space skipping, where the backend has it
 };
 
 struct RenderServiceStats {
