@@ -138,20 +138,35 @@ bool RenderService::pick(Clock::time_point now, Job& job, Clock::time_point& wak
   for (const auto& [id, c] : clients_)
     active += c->version != c->renderedVersion || now < c->restAt;
   const double budgetMs = settings_.interactiveTargetMs / std::max(active, 1);
-  // Round robin: start after the client served last.
+  // Changed views first, round robin from the client served last, so moving viewers stay
+  // fluid; a resting view's full-quality frame waits for them, but never longer than
+  // finalMaxWaitMs (the one that has waited longest goes first).
+  std::shared_ptr<Client> changedPick, restingPick;
   auto it = clients_.upper_bound(lastServed_);
   for (size_t n = 0; n < clients_.size(); ++n, ++it) {
     if (it == clients_.end()) it = clients_.begin();
-    Client& c = *it->second;
+    const Client& c = *it->second;
     if (c.inFlight) continue;
     const bool changed = c.version != c.renderedVersion;
-    const bool moving = now < c.restAt;
-    if (!changed && c.renderedFinal) continue;
-    if (!changed && moving) {
-      wake = std::min(wake, c.restAt);
-      continue;
+    if (changed) {
+      if (!changedPick) changedPick = it->second;
+    } else if (!c.renderedFinal) {
+      if (now < c.restAt) {
+        wake = std::min(wake, c.restAt);
+      } else if (!restingPick || c.restAt < restingPick->restAt) {
+        restingPick = it->second;
+      }
     }
-    job.client = it->second;
+  }
+  const auto maxWait = std::chrono::microseconds(int64_t(settings_.finalMaxWaitMs * 1e3));
+  std::shared_ptr<Client> chosen = changedPick;
+  if (restingPick && (!changedPick || now - restingPick->restAt >= maxWait)) chosen = restingPick;
+  if (!chosen) return false;
+  {
+    Client& c = *chosen;
+    const bool changed = c.version != c.renderedVersion;
+    const bool moving = now < c.restAt;
+    job.client = chosen;
     job.state = c.state;
     job.version = c.version;
     job.inputSeq = c.inputSeq;
@@ -177,9 +192,8 @@ bool RenderService::pick(Clock::time_point now, Job& job, Clock::time_point& wak
       }
     }
     lastServed_ = c.id;
-    return true;
   }
-  return false;
+  return true;
 }
 
 void RenderService::produce(Job& job) {

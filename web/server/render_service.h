@@ -5,7 +5,8 @@
 // Progressive refinement: while a client's input is interactive (and for refineDelay after),
 // frames are coarse (image size / scale, step x coarseStepFactor, JPEG), the scale chosen from
 // the measured cost so a frame fits interactiveTargetMs; when the view rests, one full-quality
-// lossless PNG follows. Clients moving at the same time share that budget.
+// lossless PNG follows. Clients moving at the same time share that budget, and their coarse
+// frames go before resting clients' final ones (which wait at most finalMaxWaitMs).
 #pragma once
 
 #include <chrono>
@@ -29,7 +30,8 @@ struct RenderSettings {
   double interactiveTargetMs = 40;  // budget of a coarse frame's render
   int maxCoarseScale = 8;
   float coarseStepFactor = 2.0f;
-  double refineDelayMs = 150;  // quiet time after interactive input before the final frame
+  double refineDelayMs = 150;   // quiet time after interactive input before the final frame
+  double finalMaxWaitMs = 500;  // longest a resting view's final frame yields to moving ones
   int jpegQuality = 85;
   int pngLevel = 1;
   int threads = 0;              // CPU backend threads (0 = all)
