@@ -31,19 +31,22 @@ async function openViewer(query = `?size=${SIZE}`) {
   page.on('pageerror', (e) => pageErrors.push(e.message));
   await page.goto(server.url + query);
   await waitForFrames(page, { final: true });
-  await settle(page, async () => {});  // the final frame of the page's own first message
+  await settle(page, async () => {}, { sends: false });  // the page's own first message shown
   return page;
 }
 
 const drawn = (page) => page.evaluate(() => window.volcastViewer.framesDrawn);
 
-// Runs an action and waits for the full-quality frame of the newest input it caused.
-async function settle(page, action) {
+// Runs an action and waits for the full-quality frame of the newest input it caused (an
+// action that sends nothing new: pass sends = false).
+async function settle(page, action, { sends = true } = {}) {
+  const before = await page.evaluate(() => window.volcastViewer.connection.seq);
   await action();
-  await page.waitForFunction(() => {
+  await page.waitForFunction(({ before, sends }) => {
     const v = window.volcastViewer, c = v.connection;
-    return c.pending === null && v.lastFrame && v.lastFrame.final && v.lastFrame.inputSeq === c.seq;
-  }, null, { timeout: 20000, polling: 20 });
+    return (!sends || c.seq > before) && c.pending === null && v.lastFrame && v.lastFrame.final &&
+      v.lastFrame.inputSeq === c.seq;
+  }, { before, sends }, { timeout: 20000, polling: 20 });
 }
 
 async function drag(page, dx, dy, { steps = 12, button = 'left' } = {}) {
