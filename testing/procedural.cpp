@@ -5,6 +5,8 @@
 #include <random>
 #include <vector>
 
+#include "volcast/error.h"
+
 namespace volcast::testing {
 
 namespace {
@@ -135,6 +137,44 @@ Volume randomVolume(Dims dims, VoxelType type, uint32_t seed, double lo, double 
       case VoxelType::F32:
         reinterpret_cast<float*>(raw)[i] = float(val);
         break;
+    }
+  }
+  return v;
+}
+
+Volume upsample2x(const Volume& src) {
+  if (src.type() != VoxelType::U8)
+    throw Error(ErrorKind::Usage, "upsample2x: a u8 volume is needed");
+  const Dims s = src.dims();
+  Volume v = Volume::allocate({s.x * 2, s.y * 2, s.z * 2}, VoxelType::U8, "upsampled phantom");
+  const uint8_t* in = src.as<uint8_t>();
+  uint8_t* out = v.mutableAs<uint8_t>();
+  const Dims d = v.dims();
+#pragma omp parallel for schedule(static)
+  for (int64_t z = 0; z < d.z; ++z) {
+    for (int64_t y = 0; y < d.y; ++y) {
+      for (int64_t x = 0; x < d.x; ++x) {
+        const float p[3] = {(x + 0.5f) * 0.5f - 0.5f, (y + 0.5f) * 0.5f - 0.5f,
+                            (z + 0.5f) * 0.5f - 0.5f};
+        int64_t i0[3], i1[3];
+        float w[3];
+        const int64_t n[3] = {s.x, s.y, s.z};
+        for (int a = 0; a < 3; ++a) {
+          const float f = std::floor(p[a]);
+          w[a] = p[a] - f;
+          i0[a] = std::clamp<int64_t>(int64_t(f), 0, n[a] - 1);
+          i1[a] = std::clamp<int64_t>(int64_t(f) + 1, 0, n[a] - 1);
+        }
+        auto at = [&](int64_t xx, int64_t yy, int64_t zz) {
+          return float(in[(zz * s.y + yy) * s.x + xx]);
+        };
+        const float c00 = at(i0[0], i0[1], i0[2]) * (1 - w[0]) + at(i1[0], i0[1], i0[2]) * w[0];
+        const float c10 = at(i0[0], i1[1], i0[2]) * (1 - w[0]) + at(i1[0], i1[1], i0[2]) * w[0];
+        const float c01 = at(i0[0], i0[1], i1[2]) * (1 - w[0]) + at(i1[0], i0[1], i1[2]) * w[0];
+        const float c11 = at(i0[0], i1[1], i1[2]) * (1 - w[0]) + at(i1[0], i1[1], i1[2]) * w[0];
+        const float c0 = c00 * (1 - w[1]) + c10 * w[1], c1 = c01 * (1 - w[1]) + c11 * w[1];
+        out[(z * d.y + y) * d.x + x] = uint8_t(std::lround(c0 * (1 - w[2]) + c1 * w[2]));
+      }
     }
   }
   return v;

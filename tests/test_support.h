@@ -1,8 +1,11 @@
-// Small helpers the tests share: where the real datasets live, where outputs go.
+// Small helpers the tests share: where the real datasets live, where outputs go, how to run a
+// command (the built CLI) and read what it printed.
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -25,5 +28,31 @@ inline std::string testOutputPath(const std::string& name) {
   std::filesystem::create_directories(VOLCAST_TEST_OUTPUT_DIR);
   return std::string(VOLCAST_TEST_OUTPUT_DIR) + "/" + name;
 }
+
+struct CommandResult {
+  int exitCode = -1;   // 128 + the signal when a signal ended it
+  std::string output;  // stdout and stderr together
+};
+
+// Runs a shell command line, collecting its stdout and stderr.
+inline CommandResult runCommand(const std::string& commandLine) {
+  CommandResult r;
+  FILE* p = popen((commandLine + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0)
+    r.output.append(buf, n);
+  const int status = pclose(p);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+#ifdef VOLCAST_CLI_PATH
+// Runs the built `volcast` with the given arguments.
+inline CommandResult runCli(const std::string& args) {
+  return runCommand(std::string(VOLCAST_CLI_PATH) + " " + args);
+}
+#endif
 
 }  // namespace volcast::testing

@@ -110,52 +110,9 @@ std::vector<Dataset> loadManifest(const std::string& path) {
   return out;
 }
 
-// 2x trilinear upsampling: the 1024^3 phantom from the 512^3 one (evaluating the ellipsoids at
-// a billion voxels would take longer than all the rendering).
-Volume upsample2x(const Volume& src) {
-  const Dims s = src.dims();
-  Volume v = Volume::allocate({s.x * 2, s.y * 2, s.z * 2}, VoxelType::U8, "phantom");
-  const uint8_t* in = src.as<uint8_t>();
-  uint8_t* out = v.mutableAs<uint8_t>();
-  const Dims d = v.dims();
-  auto slab = [&](int64_t z0, int64_t z1) {
-    for (int64_t z = z0; z < z1; ++z) {
-      for (int64_t y = 0; y < d.y; ++y) {
-        for (int64_t x = 0; x < d.x; ++x) {
-          const int64_t c[3] = {x, y, z}, n[3] = {s.x, s.y, s.z};
-          int64_t i0[3], i1[3];
-          float w[3];
-          for (int a = 0; a < 3; ++a) {
-            const float p = (float(c[a]) + 0.5f) * 0.5f - 0.5f, f = std::floor(p);
-            w[a] = p - f;
-            i0[a] = std::clamp<int64_t>(int64_t(f), 0, n[a] - 1);
-            i1[a] = std::clamp<int64_t>(int64_t(f) + 1, 0, n[a] - 1);
-          }
-          auto at = [&](int64_t xx, int64_t yy, int64_t zz) {
-            return float(in[(zz * s.y + yy) * s.x + xx]);
-          };
-          const float c00 = at(i0[0], i0[1], i0[2]) * (1 - w[0]) + at(i1[0], i0[1], i0[2]) * w[0];
-          const float c10 = at(i0[0], i1[1], i0[2]) * (1 - w[0]) + at(i1[0], i1[1], i0[2]) * w[0];
-          const float c01 = at(i0[0], i0[1], i1[2]) * (1 - w[0]) + at(i1[0], i0[1], i1[2]) * w[0];
-          const float c11 = at(i0[0], i1[1], i1[2]) * (1 - w[0]) + at(i1[0], i1[1], i1[2]) * w[0];
-          const float c0 = c00 * (1 - w[1]) + c10 * w[1], c1 = c01 * (1 - w[1]) + c11 * w[1];
-          out[(z * d.y + y) * d.x + x] = uint8_t(std::lround(c0 * (1 - w[2]) + c1 * w[2]));
-        }
-      }
-    }
-  };
-  const int n = int(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> th;
-  for (int i = 0; i < n; ++i)
-    th.emplace_back(slab, d.z * i / n, d.z * (i + 1) / n);
-  for (auto& t : th)
-    t.join();
-  return v;
-}
-
 std::shared_ptr<Volume> phantomOfSize(int n) {
   if (n <= 512) return std::make_shared<Volume>(testing::sheppLogan(n));
-  return std::make_shared<Volume>(upsample2x(testing::sheppLogan(n / 2)));
+  return std::make_shared<Volume>(testing::upsample2x(testing::sheppLogan(n / 2)));
 }
 
 RenderOptions baseOptions(int w, int h) {

@@ -81,44 +81,6 @@ Args parseArgs(int argc, char** argv) {
   return a;
 }
 
-// 2x trilinear upsampling (the 1024^3 phantom from the 512^3 one: direct evaluation of the
-// ellipsoids at 1G voxels would take longer than all the rendering).
-Volume upsample2x(const Volume& src) {
-  const Dims s = src.dims();
-  Volume v = Volume::allocate({s.x * 2, s.y * 2, s.z * 2}, VoxelType::U8, "upsampled phantom");
-  const uint8_t* in = src.as<uint8_t>();
-  uint8_t* out = v.mutableAs<uint8_t>();
-  const Dims d = v.dims();
-#pragma omp parallel for schedule(static)
-  for (int64_t z = 0; z < d.z; ++z) {
-    for (int64_t y = 0; y < d.y; ++y) {
-      for (int64_t x = 0; x < d.x; ++x) {
-        const float p[3] = {(x + 0.5f) * 0.5f - 0.5f, (y + 0.5f) * 0.5f - 0.5f,
-                            (z + 0.5f) * 0.5f - 0.5f};
-        int64_t i0[3], i1[3];
-        float w[3];
-        const int64_t n[3] = {s.x, s.y, s.z};
-        for (int a = 0; a < 3; ++a) {
-          const float f = std::floor(p[a]);
-          w[a] = p[a] - f;
-          i0[a] = std::clamp<int64_t>(int64_t(f), 0, n[a] - 1);
-          i1[a] = std::clamp<int64_t>(int64_t(f) + 1, 0, n[a] - 1);
-        }
-        auto at = [&](int64_t xx, int64_t yy, int64_t zz) {
-          return float(in[(zz * s.y + yy) * s.x + xx]);
-        };
-        const float c00 = at(i0[0], i0[1], i0[2]) * (1 - w[0]) + at(i1[0], i0[1], i0[2]) * w[0];
-        const float c10 = at(i0[0], i1[1], i0[2]) * (1 - w[0]) + at(i1[0], i1[1], i0[2]) * w[0];
-        const float c01 = at(i0[0], i0[1], i1[2]) * (1 - w[0]) + at(i1[0], i0[1], i1[2]) * w[0];
-        const float c11 = at(i0[0], i1[1], i1[2]) * (1 - w[0]) + at(i1[0], i1[1], i1[2]) * w[0];
-        const float c0 = c00 * (1 - w[1]) + c10 * w[1], c1 = c01 * (1 - w[1]) + c11 * w[1];
-        out[(z * d.y + y) * d.x + x] = uint8_t(std::lround(c0 * (1 - w[2]) + c1 * w[2]));
-      }
-    }
-  }
-  return v;
-}
-
 struct Config {
   std::string group;  // "main", "tf-path", "tiles"
   int volume = 256;
@@ -205,7 +167,7 @@ int run(const Args& a) {
     const auto t0 = std::chrono::steady_clock::now();
     std::shared_ptr<Volume> vol;
     if (n > 512 && prev && prev->dims().x * 2 == n) {
-      vol = std::make_shared<Volume>(upsample2x(*prev));
+      vol = std::make_shared<Volume>(testing::upsample2x(*prev));
     } else {
       vol = std::make_shared<Volume>(testing::sheppLogan(n));
     }

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "accel/minmax_octree.h"
+#include "accel/opacity_range_cache.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
 #include "cpu/cpu_renderer.h"
@@ -29,41 +30,13 @@ namespace {
 
 using Ms = std::chrono::duration<double, std::milli>;
 
-// The per-TF part of empty-space skipping: rebuilt only when the baked table or the values it
-// is looked up with (mode, window, iso value) change; the octree stays.
-struct RangeTableCache {
-  std::vector<core::Vec4> table;
-  core::Mode mode = core::Mode::Dvr;
-  float windowLo = 0, windowInvWidth = 0, iso = 0;
-  accel::OpacityRangeTable ranges;
-  bool valid = false;
-
-  const accel::OpacityRangeTable& get(const std::vector<core::Vec4>& baked,
-                                      const core::MarchParams& m, float magnitude) {
-    const bool same =
-        valid && mode == m.mode && windowLo == m.windowLo && windowInvWidth == m.windowInvWidth &&
-        iso == m.isoValue && table.size() == baked.size() &&
-        std::memcmp(table.data(), baked.data(), baked.size() * sizeof(core::Vec4)) == 0;
-    if (!same) {
-      ranges = accel::OpacityRangeTable::build(baked.data(), int(baked.size()), m, magnitude);
-      table = baked;
-      mode = m.mode;
-      windowLo = m.windowLo;
-      windowInvWidth = m.windowInvWidth;
-      iso = m.isoValue;
-      valid = true;
-    }
-    return ranges;
-  }
-};
-
 class CpuRenderer final : public Renderer {
  public:
   // The octree depends on the voxels only: built once here, reused for every frame and TF.
   void setVolume(std::shared_ptr<const Volume> volume) override {
     volume_ = std::move(volume);
     octree_ = accel::MinMaxOctree();
-    ranges_.valid = false;
+    ranges_.invalidate();
     if (volume_ && !volume_->empty()) octree_ = accel::MinMaxOctree::build(*volume_);
     builder_ = std::make_unique<accel::WorklistBuilder>(octree_);
   }
@@ -118,7 +91,7 @@ class CpuRenderer final : public Renderer {
   std::shared_ptr<const Volume> volume_;
   accel::MinMaxOctree octree_;
   std::unique_ptr<accel::WorklistBuilder> builder_;
-  RangeTableCache ranges_;
+  accel::OpacityRangeCache ranges_;
   accel::Worklist worklist_;
   mutable std::string device_;
 };

@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "api/cuda_voxel_kind.h"
 #include "model/frame_setup.h"
 #include "volcast/error.h"
 
@@ -15,20 +16,6 @@ int cudaDeviceCount() noexcept {
 
 namespace {
 
-cuda::VoxelKind kindOf(VoxelType t) {
-  switch (t) {
-    case VoxelType::U8:
-      return cuda::VoxelKind::U8;
-    case VoxelType::U16:
-      return cuda::VoxelKind::U16;
-    case VoxelType::I16:
-      return cuda::VoxelKind::I16;
-    case VoxelType::F32:
-      return cuda::VoxelKind::F32;
-  }
-  return cuda::VoxelKind::U8;
-}
-
 class CudaRenderer final : public Renderer {
  public:
   explicit CudaRenderer(const cuda::KernelOptions& kernel) : kernel_(kernel), gpu_(0) {}
@@ -39,7 +26,7 @@ class CudaRenderer final : public Renderer {
     cuda::VolumeUpload up;
     up.data = volume->data();
     up.dims = {int(d.x), int(d.y), int(d.z)};
-    up.type = kindOf(volume->type());
+    up.type = cudaVoxelKind(volume->type());
     up.sampleScale = sampleScale(volume->type());
     up.what = volume->source.empty() ? "volume" : volume->source;
     gpu_.setVolume(up);

@@ -12,8 +12,10 @@
 #include "accel/brick_plan.h"
 #include "accel/brick_scheduler.h"
 #include "accel/minmax_octree.h"
+#include "accel/opacity_range_cache.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
+#include "api/cuda_voxel_kind.h"
 #include "api/residency.h"
 #include "core/brick_march.h"
 #include "model/frame_setup.h"
@@ -25,20 +27,6 @@ namespace {
 
 using Ms = std::chrono::duration<double, std::milli>;
 using Clock = std::chrono::steady_clock;
-
-cuda::VoxelKind kindOf(VoxelType t) {
-  switch (t) {
-    case VoxelType::U8:
-      return cuda::VoxelKind::U8;
-    case VoxelType::U16:
-      return cuda::VoxelKind::U16;
-    case VoxelType::I16:
-      return cuda::VoxelKind::I16;
-    case VoxelType::F32:
-      return cuda::VoxelKind::F32;
-  }
-  return cuda::VoxelKind::U8;
-}
 
 static_assert(sizeof(accel::BrickUpload) == 8 && std::is_standard_layout_v<accel::BrickUpload>,
               "uploads are handed to the GPU as (brick, slot) pairs");
@@ -64,33 +52,6 @@ class GpuBrickTarget final : public accel::BrickPassTarget {
   cuda::BrickRenderer& gpu_;
 };
 
-// The per-TF range table, rebuilt only when the baked table or its lookup changes.
-struct RangeTableCache {
-  std::vector<core::Vec4> table;
-  core::Mode mode = core::Mode::Dvr;
-  float windowLo = 0, windowInvWidth = 0, iso = 0;
-  accel::OpacityRangeTable ranges;
-  bool valid = false;
-
-  const accel::OpacityRangeTable& get(const std::vector<core::Vec4>& baked,
-                                      const core::MarchParams& m, float magnitude) {
-    const bool same =
-        valid && mode == m.mode && windowLo == m.windowLo && windowInvWidth == m.windowInvWidth &&
-        iso == m.isoValue && table.size() == baked.size() &&
-        std::memcmp(table.data(), baked.data(), baked.size() * sizeof(core::Vec4)) == 0;
-    if (!same) {
-      ranges = accel::OpacityRangeTable::build(baked.data(), int(baked.size()), m, magnitude);
-      table = baked;
-      mode = m.mode;
-      windowLo = m.windowLo;
-      windowInvWidth = m.windowInvWidth;
-      iso = m.isoValue;
-      valid = true;
-    }
-    return ranges;
-  }
-};
-
 class CudaBrickedRenderer final : public Renderer, public ResidencyAware {
  public:
   explicit CudaBrickedRenderer(const CudaBrickedConfig& c) : config_(c), gpu_(0) {
@@ -114,7 +75,7 @@ class CudaBrickedRenderer final : public Renderer, public ResidencyAware {
                                          config_.threads);
     ranges_ = accel::BrickRanges::fromOctree(octree_, layout_);
     builder_ = std::make_unique<accel::WorklistBuilder>(octree_);
-    rangeCache_.valid = false;
+    rangeCache_.invalidate();
     report_ = ResidencyReport{};
     report_.bricked = true;
     report_.reason = "a bricked renderer";
@@ -208,7 +169,7 @@ class CudaBrickedRenderer final : public Renderer, public ResidencyAware {
 
  private:
   void buildPool() {
-    const cuda::VoxelKind kind = kindOf(volume_->type());
+    const cuda::VoxelKind kind = cudaVoxelKind(volume_->type());
     const accel::BrickBudget b =
         accel::brickBudgetFor(config_.budgetBytes, layout_, voxelSize(volume_->type()));
     const std::string what = volume_->source.empty() ? "volume" : volume_->source;
@@ -252,7 +213,7 @@ class CudaBrickedRenderer final : public Renderer, public ResidencyAware {
   accel::BrickRanges ranges_;
   std::unique_ptr<accel::WorklistBuilder> builder_;
   accel::Worklist worklist_;
-  RangeTableCache rangeCache_;
+  accel::OpacityRangeCache rangeCache_;
   accel::BrickScheduler scheduler_;
   ResidencyReport report_;
   BrickedFrameReport frameReport_;

@@ -9,8 +9,10 @@
 #include <vector>
 
 #include "accel/minmax_octree.h"
+#include "accel/opacity_range_cache.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
+#include "api/cuda_voxel_kind.h"
 #include "cuda/gpu_worklist_builder.h"
 #include "cuda/pipeline_plan.h"
 #include "cuda/streaming_renderer.h"
@@ -22,20 +24,6 @@ namespace volcast {
 namespace {
 
 using Ms = std::chrono::duration<double, std::milli>;
-
-cuda::VoxelKind kindOf(VoxelType t) {
-  switch (t) {
-    case VoxelType::U8:
-      return cuda::VoxelKind::U8;
-    case VoxelType::U16:
-      return cuda::VoxelKind::U16;
-    case VoxelType::I16:
-      return cuda::VoxelKind::I16;
-    case VoxelType::F32:
-      return cuda::VoxelKind::F32;
-  }
-  return cuda::VoxelKind::U8;
-}
 
 // Bytes that decide the work lists: the frame (camera, tiles, march, volume placement), the baked
 // table and how the lists are built. Equal keys: the last frame's lists are this frame's lists.
@@ -70,14 +58,14 @@ class CudaPipelineRenderer final : public Renderer {
     cuda::VolumeUpload up;
     up.data = volume->data();
     up.dims = {int(d.x), int(d.y), int(d.z)};
-    up.type = kindOf(volume->type());
+    up.type = cudaVoxelKind(volume->type());
     up.sampleScale = sampleScale(volume->type());
     up.what = volume->source.empty() ? "volume" : volume->source;
     gpu_.setVolume(up);  // refuses what does not fit before anything reads the voxels
     volume_ = std::move(volume);
     octree_ = accel::MinMaxOctree();  // built on the first frame that skips
     gpuOctreeReady_ = false;
-    ranges_ = RangeCache{};
+    ranges_.invalidate();
     lastKey_.clear();
     stream_.invalidate();
   }
@@ -108,13 +96,6 @@ class CudaPipelineRenderer final : public Renderer {
   std::string deviceName() const override { return gpu_.device().describe(); }
 
  private:
-  struct RangeCache {
-    std::vector<core::Vec4> table;
-    core::MarchParams march;
-    accel::OpacityRangeTable ranges;
-    bool valid = false;
-  };
-
   void renderSingleShot(const Camera& camera, const TransferFunction& tf, const RenderOptions& o,
                         Image& image, RenderStats& st) {
     const auto s0 = std::chrono::steady_clock::now();
@@ -135,20 +116,7 @@ class CudaPipelineRenderer final : public Renderer {
 
   const accel::OpacityRangeTable& rangesFor(const std::vector<core::Vec4>& table,
                                             const core::MarchParams& m) {
-    RangeCache& c = ranges_;
-    const bool same =
-        c.valid && c.march.mode == m.mode && c.march.windowLo == m.windowLo &&
-        c.march.windowInvWidth == m.windowInvWidth && c.march.isoValue == m.isoValue &&
-        c.table.size() == table.size() &&
-        std::memcmp(c.table.data(), table.data(), table.size() * sizeof(core::Vec4)) == 0;
-    if (!same) {
-      c.ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), m,
-                                                 octree_.finiteMagnitude());
-      c.table = table;
-      c.march = m;
-      c.valid = true;
-    }
-    return c.ranges;
+    return ranges_.get(table, m, octree_.finiteMagnitude());
   }
 
   void ensureOctree() {
@@ -369,7 +337,7 @@ class CudaPipelineRenderer final : public Renderer {
   bool gpuOctreeReady_ = false;
   std::shared_ptr<const Volume> volume_;
   accel::MinMaxOctree octree_;
-  RangeCache ranges_;
+  accel::OpacityRangeCache ranges_;
   std::vector<std::unique_ptr<accel::WorklistBuilder>> builders_;
   std::vector<accel::Worklist> lists_;
   std::vector<unsigned char> lastKey_;

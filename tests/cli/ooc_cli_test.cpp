@@ -14,34 +14,22 @@
 namespace volcast {
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string output;
-};
+using CliRun = testing::CommandResult;
 
 CliRun cli(const std::string& args) {
-  CliRun r;
-  FILE* p = popen((std::string(VOLCAST_CLI_PATH) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0)
-    r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
+  return testing::runCli(args);
 }
 
 TEST(OocCli, BadBudgetsAreUsageErrors) {
   const std::string o = " --demo-size 16 --size 8 -o " + testing::testOutputPath("ooc_cli.png");
   for (const char* bad : {"lots", "-5", "0", "12Q", "1e40"}) {
     const CliRun r = cli(std::string("render --gpu-memory-budget ") + bad + o);
-    EXPECT_EQ(r.code, 1) << bad << "\n" << r.output;
+    EXPECT_EQ(r.exitCode, 1) << bad << "\n" << r.output;
     EXPECT_NE(r.output.find("--gpu-memory-budget"), std::string::npos) << r.output;
   }
   for (const char* good : {"auto", "512M", "1.5G", "8GiB", "123456789"}) {
     const CliRun r = cli(std::string("render --backend cpu --gpu-memory-budget ") + good + o);
-    EXPECT_EQ(r.code, 0) << good << "\n" << r.output;
+    EXPECT_EQ(r.exitCode, 0) << good << "\n" << r.output;
   }
 }
 
@@ -63,11 +51,11 @@ TEST(OocCli, MappedRawAndNrrdFilesRenderAsLoadedOnes) {
   const std::string mapped = testing::testOutputPath("ooc_cli_mapped.png");
   const std::string mappedNrrd = testing::testOutputPath("ooc_cli_mapped_nrrd.png");
   CliRun r = cli("render " + raw + " --dims 32,32,32 --type u8" + common + " -o " + loaded);
-  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(r.exitCode, 0) << r.output;
   r = cli("render " + raw + " --mmap --dims 32,32,32 --type u8" + common + " -o " + mapped);
-  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(r.exitCode, 0) << r.output;
   r = cli("render " + nhdr + " --mmap" + common + " -o " + mappedNrrd);
-  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(r.exitCode, 0) << r.output;
   const Image a = readPng(loaded), b = readPng(mapped), c = readPng(mappedNrrd);
   ASSERT_EQ(a.floatCount(), b.floatCount());
   EXPECT_EQ(std::vector<float>(a.data(), a.data() + a.floatCount()),
@@ -76,12 +64,12 @@ TEST(OocCli, MappedRawAndNrrdFilesRenderAsLoadedOnes) {
             std::vector<float>(c.data(), c.data() + c.floatCount()));
 
   r = cli("render " + raw + " --mmap --dims 32,32,31 --type u8" + common + " -o " + mapped);
-  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("file size"), std::string::npos) << r.output;
   r = cli("render --mmap" + common + " -o " + mapped);
-  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_EQ(r.exitCode, 1) << r.output;
   r = cli("render " + raw + " --mmap" + common + " -o " + mapped);
-  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.exitCode, 2) << r.output;
 }
 
 }  // namespace

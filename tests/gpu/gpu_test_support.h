@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "api/cuda_backend.h"
+#include "api/cuda_voxel_kind.h"
 #include "core/frame.h"
 #include "cpu/cpu_renderer.h"
 #include "cuda/cuda_renderer.h"
@@ -118,20 +119,6 @@ inline Image renderCpu(const Scene& s, const core::WorklistView* wl = nullptr) {
   return img;
 }
 
-inline cuda::VoxelKind kindOf(VoxelType t) {
-  switch (t) {
-    case VoxelType::U8:
-      return cuda::VoxelKind::U8;
-    case VoxelType::U16:
-      return cuda::VoxelKind::U16;
-    case VoxelType::I16:
-      return cuda::VoxelKind::I16;
-    case VoxelType::F32:
-      return cuda::VoxelKind::F32;
-  }
-  return cuda::VoxelKind::U8;
-}
-
 // One FrameRenderer per process; uploads a volume when it changes.
 class Gpu {
  public:
@@ -145,7 +132,7 @@ class Gpu {
     cuda::VolumeUpload up;
     up.data = v->data();
     up.dims = {int(v->dims().x), int(v->dims().y), int(v->dims().z)};
-    up.type = kindOf(v->type());
+    up.type = cudaVoxelKind(v->type());
     up.sampleScale = sampleScale(v->type());
     up.what = v->source;
     r_->setVolume(up);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "accel/opacity_range_cache.h"
 #include "accel/opacity_range_table.h"
 #include "accel_test_scenes.h"
 #include "model/frame_setup.h"
@@ -196,6 +197,32 @@ TEST(OpacityRangeTable, ClearTfIsEmptyEverywhereAndOpaqueTfIsFull) {
 TEST(OpacityRangeTable, RefusesATooSmallTable) {
   core::Vec4 one{};
   EXPECT_THROW(OpacityRangeTable::build(&one, 1, core::MarchParams{}), Error);
+}
+
+// The cache the backends keep between frames: the same TF and lookup give the same table, a TF
+// edit, a new iso value or an invalidation give the fresh one (never a stale answer).
+TEST(OpacityRangeCache, FollowsEveryTfAndLookupChange) {
+  const Volume vol = testing::randomVolume({4, 4, 4}, VoxelType::U8, 2);
+  RenderOptions o;
+  const TransferFunction clear({{0, 1, 1, 1, 0}, {1, 1, 1, 1, 0}}, std::pair{0.f, 255.f});
+  const TransferFunction solid({{0, 1, 1, 1, 0.5f}, {1, 1, 1, 1, 0.5f}}, std::pair{0.f, 255.f});
+  const auto m = makeFrameParams(vol, Camera::orbit(vol, 0, 0), clear, o).march;
+  accel::OpacityRangeCache cache;
+  const auto tClear = bakeTransferTable(clear, o), tSolid = bakeTransferTable(solid, o);
+  EXPECT_FALSE(cache.get(tClear, m, 255).needed({0.f, 1.f}));
+  const OpacityRangeTable* first = &cache.get(tClear, m, 255);
+  EXPECT_EQ(first, &cache.get(tClear, m, 255));
+  EXPECT_TRUE(cache.get(tSolid, m, 255).needed({0.f, 1.f}));   // TF edit
+  EXPECT_FALSE(cache.get(tClear, m, 255).needed({0.f, 1.f}));  // and back
+  auto iso = m;
+  iso.mode = core::Mode::Iso;
+  iso.isoValue = 0.5f;
+  const bool isoAnswer = cache.get(tClear, iso, 255).needed({0.4f, 0.6f});
+  EXPECT_EQ(
+      isoAnswer,
+      OpacityRangeTable::build(tClear.data(), int(tClear.size()), iso, 255).needed({0.4f, 0.6f}));
+  cache.invalidate();
+  EXPECT_FALSE(cache.get(tClear, m, 255).needed({0.f, 1.f}));
 }
 
 }  // namespace

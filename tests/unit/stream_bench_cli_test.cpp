@@ -18,24 +18,8 @@
 namespace volcast {
 namespace {
 
-struct CliRun {
-  int exitCode = -1;
-  std::string output;
-};
-
-CliRun runCli(const std::string& args) {
-  const std::string cmd = std::string(VOLCAST_CLI_PATH) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0)
-    r.output.append(buf, n);
-  const int status = pclose(p);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+using CliRun = testing::CommandResult;
+using testing::runCli;
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);

@@ -7,26 +7,15 @@
 #include <cstdio>
 #include <string>
 
+#include "test_support.h"
+
 namespace volcast::web {
 namespace {
 
-struct RunResult {
-  int exitCode = -1;
-  std::string output;
-};
+using RunResult = volcast::testing::CommandResult;
 
-RunResult run(const std::string& args) {
-  const std::string cmd = args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0)
-    r.output.append(buf, n);
-  const int status = pclose(p);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
+RunResult run(const std::string& commandLine) {
+  return volcast::testing::runCommand(commandLine);
 }
 
 RunResult serve(const std::string& args) {

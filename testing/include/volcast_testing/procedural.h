@@ -26,4 +26,9 @@ Volume sparseBlobs(int n, int count, uint32_t seed);
 // Uniform random voxels in [lo, hi] of the given type.
 Volume randomVolume(Dims dims, VoxelType type, uint32_t seed, double lo = 0, double hi = 255);
 
+// 2x trilinear upsampling of a u8 volume (voxel centres of the fine grid resampled from the coarse
+// one, clamped at the border): the 1024^3 phantom from the 512^3 one, since evaluating the
+// ellipsoids at a billion voxels would take longer than the rendering the benchmarks time.
+Volume upsample2x(const Volume& u8);
+
 }  // namespace volcast::testing
