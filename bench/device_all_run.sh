@@ -2,8 +2,9 @@
 # One call on the GPU machine for everything the GPU issues need, from binaries built on the
 # workstation (the ci preset builds the CUDA backend for sm_90 + PTX): GPU tests, compute-sanitizer
 # memcheck and racecheck, bench_cuda_render, `volcast bench`, bench_cuda_ooc and the web viewer's
-# latency with the CUDA backend. Steps run in order of importance, each writing to $OUT as it goes,
-# so a call cut short by the device budget still returns what finished.
+# latency with the CUDA backend, then an ncu profile of the render kernel. Steps run in order of
+# importance, each writing to $OUT as it goes, so a call cut short by the device budget still
+# returns what finished.
 # Prepare on the workstation with bench/device_all_prep.sh; there: bash bench/device_all_run.sh
 set -u
 OUT=${OUT:-/tmp/out}
@@ -101,4 +102,11 @@ log "web latency (cuda)"
   kill $pid
 ) >"$OUT/latency.log" 2>&1
 tail -12 "$OUT/latency.log" >>"$OUT/summary.log"
+# 6. issue 5: what limits the kernel (ncu works there with --clock-control none).
+log "ncu"
+(cd /tmp && timeout 40 ncu --clock-control none --kernel-name regex:renderTilesKernel --launch-count 4 \
+  --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
+  --section WarpStateStats --section SchedulerStats \
+  $B/bench_cuda_render --ncu --frames 1 >"$OUT/ncu.txt" 2>&1; echo "rc=$?" >>"$OUT/ncu.txt")
+tail -2 "$OUT/ncu.txt" | tee -a "$OUT/summary.log"
 log "done"
