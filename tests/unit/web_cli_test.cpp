@@ -1,9 +1,13 @@
 // `volcast serve` from the command line: bad arguments exit 1, a missing file 2, a port in use
 // 3 (each naming the problem), and SIGTERM stops a running server with exit code 0.
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <boost/asio/ip/tcp.hpp>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <string>
 
@@ -45,12 +49,51 @@ TEST(WebCli, APortInUseIsARuntimeError) {
   EXPECT_NE(r.output.find("cannot listen on 127.0.0.1:" + port), std::string::npos) << r.output;
 }
 
+// The server is started directly (no shell or `timeout` in between, which would take the signal
+// themselves) and signalled only once it says it listens: a slow start under load cannot race it.
 TEST(WebCli, SigtermStopsTheServerCleanly) {
-  const RunResult r = run("timeout --preserve-status -s TERM 2 " + std::string(VOLCAST_CLI_PATH) +
-                          " serve --demo-size 8 --port 0");
-  EXPECT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_NE(r.output.find("volcast serve: http://127.0.0.1:"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("volcast serve: stopped"), std::string::npos) << r.output;
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    dup2(fds[1], 1);
+    dup2(fds[1], 2);
+    close(fds[0]);
+    close(fds[1]);
+    execl(VOLCAST_CLI_PATH, VOLCAST_CLI_PATH, "serve", "--demo-size", "8", "--port", "0",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string output;
+  bool listening = false, signalled = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (;;) {
+    pollfd p{fds[0], POLLIN, 0};
+    if (poll(&p, 1, 100) > 0) {
+      char buf[4096];
+      const ssize_t n = read(fds[0], buf, sizeof buf);
+      if (n <= 0) break;  // the server closed its output: it has exited
+      output.append(buf, size_t(n));
+    }
+    listening = output.find("volcast serve: http://127.0.0.1:") != std::string::npos;
+    if (listening && !signalled) {
+      kill(pid, SIGTERM);
+      signalled = true;
+    }
+    if (!signalled && std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      signalled = true;
+    }
+  }
+  close(fds[0]);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(listening) << output;
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status) << "\n" << output;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_NE(output.find("volcast serve: stopped"), std::string::npos) << output;
 }
 
 }  // namespace
