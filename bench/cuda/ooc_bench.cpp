@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_args.h"
 #include "cuda/brick_renderer.h"
 #include "volcast/camera.h"
 #include "volcast/error.h"
@@ -60,35 +61,28 @@ struct Args {
 
 Args parseArgs(int argc, char** argv) {
   Args a;
-  for (int i = 0; i < argc; ++i)
-    a.command += std::string(i ? " " : "") + argv[i];
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", k.c_str());
-        std::exit(1);
-      }
-      return argv[++i];
-    };
+  BenchArgs in(argc, argv);
+  a.command = in.commandLine();
+  while (in.next()) {
+    const std::string& k = in.flag();
     if (k == "--frames") {
-      a.frames = std::max(1, std::atoi(next()));
+      a.frames = std::max(1, std::atoi(in.value()));
     } else if (k == "--warmup") {
-      a.warmup = std::max(0, std::atoi(next()));
+      a.warmup = std::max(0, std::atoi(in.value()));
     } else if (k == "--fit") {
-      a.fit = std::atoi(next());
+      a.fit = std::atoi(in.value());
     } else if (k == "--big") {
-      a.big = std::atoi(next());
+      a.big = std::atoi(in.value());
     } else if (k == "--big-budget-fraction") {
-      a.bigBudgetFraction = std::atof(next());
+      a.bigBudgetFraction = std::atof(in.value());
     } else if (k == "--image") {
-      a.image = std::atoi(next());
+      a.image = std::atoi(in.value());
     } else if (k == "--large-gib") {
-      a.largeGib = std::atof(next());
+      a.largeGib = std::atof(in.value());
     } else if (k == "--large-budget-gib") {
-      a.largeBudgetGib = std::atof(next());
+      a.largeBudgetGib = std::atof(in.value());
     } else if (k == "--large-path") {
-      a.largePath = next();
+      a.largePath = in.value();
     } else if (k == "--no-large") {
       a.large = false;
     } else if (k == "--keep-large") {
@@ -96,7 +90,7 @@ Args parseArgs(int argc, char** argv) {
     } else if (k == "--no-large-in-core") {
       a.largeInCore = false;
     } else if (k == "--json") {
-      a.json = next();
+      a.json = in.value();
     } else {
       std::fprintf(stderr,
                    "usage: bench_cuda_ooc [--frames 20] [--warmup 3] [--fit 512] [--big 1024] "

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "cuda/cuda_renderer.h"
 #include "model/frame_setup.h"
 #include "texture_ceiling.h"
@@ -48,25 +49,18 @@ std::vector<int> parseInts(const char* s) {
 
 Args parseArgs(int argc, char** argv) {
   Args a;
-  for (int i = 0; i < argc; ++i)
-    a.command += std::string(i ? " " : "") + argv[i];
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", k.c_str());
-        std::exit(1);
-      }
-      return argv[++i];
-    };
+  BenchArgs in(argc, argv);
+  a.command = in.commandLine();
+  while (in.next()) {
+    const std::string& k = in.flag();
     if (k == "--volumes") {
-      a.volumes = parseInts(next());
+      a.volumes = parseInts(in.value());
     } else if (k == "--images") {
-      a.images = parseInts(next());
+      a.images = parseInts(in.value());
     } else if (k == "--frames") {
-      a.frames = std::max(1, std::atoi(next()));
+      a.frames = std::max(1, std::atoi(in.value()));
     } else if (k == "--json") {
-      a.json = next();
+      a.json = in.value();
     } else if (k == "--ncu") {
       a.ncu = true;
     } else if (k == "--no-sweeps") {

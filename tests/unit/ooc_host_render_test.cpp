@@ -33,6 +33,14 @@ struct Scene {
   RenderOptions options;
 };
 
+Scene makeScene(std::string name, std::shared_ptr<Volume> volume, const Camera& camera,
+                const TransferFunction& tf, int width, int height) {
+  Scene s{std::move(name), std::move(volume), camera, tf, {}};
+  s.options.width = width;
+  s.options.height = height;
+  return s;
+}
+
 Image renderInCore(const Scene& s, const core::WorklistView* wl = nullptr) {
   const core::FrameParams f = makeFrameParams(*s.volume, s.camera, s.tf, s.options);
   const std::vector<core::Vec4> table = bakeTransferTable(s.tf, s.options);
@@ -84,13 +92,7 @@ std::vector<Scene> scenesOf(const std::string& name, std::shared_ptr<Volume> v,
   std::vector<Scene> out;
   for (const ModeCase& m : modes) {
     for (const auto& [cn, cam] : cams) {
-      Scene s;
-      s.name = name + "_" + m.name + "_" + cn;
-      s.volume = v;
-      s.camera = cam;
-      s.tf = tf;
-      s.options.width = 46;
-      s.options.height = 34;
+      Scene s = makeScene(name + "_" + m.name + "_" + cn, v, cam, tf, 46, 34);
       s.options.mode = m.mode;
       s.options.shading = m.shading;
       s.options.jitter = cn == "orbit";
@@ -143,13 +145,7 @@ TEST(OocHostRender, SparseVolumeBrickedEqualsInCoreAndSkipsEmptyBricks) {
   const TransferFunction tf(
       {{0, 0, 0, 0, 0}, {0.15f, 0, 0, 0, 0}, {0.5f, 1, 0.6f, 0.2f, 0.3f}, {1, 1, 1, 1, 0.8f}});
   accel::HostBrickedRenderer r(v, 8, 64);
-  Scene s;
-  s.name = "sparse";
-  s.volume = v;
-  s.camera = Camera::orbit(*v, 20, 30);
-  s.tf = tf;
-  s.options.width = 50;
-  s.options.height = 40;
+  Scene s = makeScene("sparse", v, Camera::orbit(*v, 20, 30), tf, 50, 40);
   accel::HostBrickedFrame fr;
   const Image img = renderBricked(r, s, &fr);
   expectIdentical(s, renderInCore(s), img);
@@ -328,13 +324,7 @@ TEST(OocHostRender, OpaqueFrontStopsTheFrameBeforeTheLastChunk) {
   auto v = std::make_shared<Volume>(testing::constantBox({40, 40, 40}, VoxelType::U8, 200));
   const TransferFunction tf({{0, 1, 1, 1, 1}, {1, 1, 1, 1, 1}}, std::pair<float, float>{0, 255});
   accel::HostBrickedRenderer r(v, 8, 24);
-  Scene s;
-  s.name = "opaque";
-  s.volume = v;
-  s.camera = Camera::orbit(*v, 30, 20);
-  s.tf = tf;
-  s.options.width = 40;
-  s.options.height = 40;
+  Scene s = makeScene("opaque", v, Camera::orbit(*v, 30, 20), tf, 40, 40);
   accel::HostBrickedFrame fr;
   const Image img = renderBricked(r, s, &fr);
   expectIdentical(s, renderInCore(s), img);
@@ -346,13 +336,8 @@ TEST(OocHostRender, OpaqueFrontStopsTheFrameBeforeTheLastChunk) {
 TEST(OocHostRender, IsosurfacesWidenTheApron) {
   auto v = std::make_shared<Volume>(testing::marschnerLobb(30, VoxelType::F32));
   accel::HostBrickedRenderer r(v, 8, 10, {}, 0, 1);
-  Scene s;
-  s.name = "apron";
-  s.volume = v;
-  s.camera = Camera::orbit(*v, 10, 40);
-  s.tf = TransferFunction::preset("phantom");
-  s.options.width = 40;
-  s.options.height = 30;
+  Scene s =
+      makeScene("apron", v, Camera::orbit(*v, 10, 40), TransferFunction::preset("phantom"), 40, 30);
   s.options.mode = RenderMode::Iso;
   s.options.isoValue = 0.5f;
   accel::HostBrickedFrame fr;
@@ -369,13 +354,7 @@ TEST(OocHostRender, IsosurfacesWidenTheApron) {
 TEST(OocHostRender, CleanUpPassesServeBricksThePlanMissed) {
   auto v = std::make_shared<Volume>(testing::sheppLogan(32));
   const TransferFunction tf = TransferFunction::preset("phantom");
-  Scene s;
-  s.name = "cleanup";
-  s.volume = v;
-  s.camera = Camera::orbit(*v, 60, 15);
-  s.tf = tf;
-  s.options.width = 30;
-  s.options.height = 30;
+  Scene s = makeScene("cleanup", v, Camera::orbit(*v, 60, 15), tf, 30, 30);
   const core::FrameParams f = makeFrameParams(*v, s.camera, tf, s.options);
   const std::vector<core::Vec4> table = bakeTransferTable(tf, s.options);
   const core::BrickLayout l = core::makeBrickLayout({32, 32, 32}, 3, 1);
