@@ -117,6 +117,32 @@ Volume sparseBlobs(int n, int count, uint32_t seed) {
   });
 }
 
+Volume gaussianField(int n, double emptyBelow) {
+  struct G {
+    double cx, cy, cz, sigma, amp;
+  };
+  static constexpr G kGaussians[] = {
+      {0.35, -0.20, 0.10, 0.18, 0.90},  {-0.40, 0.30, -0.25, 0.22, 0.75},
+      {0.10, 0.45, 0.40, 0.12, 1.00},   {-0.15, -0.50, -0.35, 0.20, 0.60},
+      {0.55, 0.40, -0.45, 0.15, 0.85},  {-0.55, -0.10, 0.50, 0.25, 0.55},
+      {0.00, 0.00, 0.00, 0.10, 1.00},   {0.25, -0.55, 0.55, 0.14, 0.70},
+      {-0.30, 0.55, 0.20, 0.16, 0.80},  {0.45, 0.05, -0.05, 0.11, 0.95},
+      {-0.05, -0.25, 0.30, 0.19, 0.65}, {0.15, 0.20, -0.55, 0.23, 0.50},
+  };
+  const double h = 2.0 / n;
+  return fill({n, n, n}, VoxelType::U8, "gaussian field", [&](int64_t x, int64_t y, int64_t z) {
+    const double px = (x + 0.5) * h - 1, py = (y + 0.5) * h - 1, pz = (z + 0.5) * h - 1;
+    double f = 0;
+    for (const G& g : kGaussians) {
+      const double d2 = (px - g.cx) * (px - g.cx) + (py - g.cy) * (py - g.cy) +
+                        (pz - g.cz) * (pz - g.cz);
+      f += g.amp * std::exp(-d2 / (2 * g.sigma * g.sigma));
+    }
+    f = std::clamp(f, 0.0, 1.0);
+    return f < emptyBelow ? 0.0 : 255.0 * f;
+  });
+}
+
 Volume randomVolume(Dims dims, VoxelType type, uint32_t seed, double lo, double hi) {
   Volume v = Volume::allocate(dims, type, "random volume");
   std::mt19937 rng(seed);

@@ -14,6 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "accel/minmax_octree.h"
+#include "accel/opacity_range_table.h"
+#include "accel/worklist_builder.h"
 #include "bench_args.h"
 #include "cuda/cuda_renderer.h"
 #include "model/frame_setup.h"
@@ -33,6 +36,7 @@ struct Args {
   std::string json;
   bool ncu = false;    // one configuration, a few frames: for ncu
   bool sweeps = true;  // TF-path and tile-shape comparisons
+  bool peer = true;    // the cuda-samples volumeRender workload (issue 11)
   std::string command;
 };
 
@@ -65,10 +69,12 @@ Args parseArgs(int argc, char** argv) {
       a.ncu = true;
     } else if (k == "--no-sweeps") {
       a.sweeps = false;
+    } else if (k == "--no-peer") {
+      a.peer = false;
     } else {
       std::fprintf(stderr,
                    "usage: bench_cuda_render [--volumes 256,512,1024] [--images 512,1024,2048] "
-                   "[--frames 50] [--no-sweeps] [--ncu] [--json PATH]\n");
+                   "[--frames 50] [--no-sweeps] [--no-peer] [--ncu] [--json PATH]\n");
       std::exit(1);
     }
   }
@@ -83,6 +89,8 @@ struct Config {
   float step = 0.5f;
   cuda::TablePath table = cuda::TablePath::Shared;
   int tileW = 32, tileH = 4, k = 4;
+  bool peer = false;  // the peer's TF, camera and termination instead of the phantom's
+  EssMode ess = EssMode::None;
 };
 
 struct Result {
@@ -96,6 +104,44 @@ const char* tableName(cuda::TablePath t) {
   return t == cuda::TablePath::Shared ? "shared" : "texture";
 }
 
+// cuda-samples volumeRender's transfer function: 9 RGBA entries, entry i at (i + 0.5) / 9 of the
+// value range, linear between them, alpha x 0.05 per (one-voxel) sample.
+TransferFunction peerTransferFunction() {
+  const float rgba[9][4] = {{0, 0, 0, 0}, {1, 0, 0, 1},   {1, .5f, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1},
+                            {0, 1, 1, 1}, {0, 0, 1, 1}, {1, 0, 1, 1},   {0, 0, 0, 0}};
+  std::vector<ControlPoint> pts;
+  for (int i = 0; i < 9; ++i)
+    pts.push_back({(i + 0.5f) / 9, rgba[i][0], rgba[i][1], rgba[i][2], rgba[i][3] * 0.05f});
+  return TransferFunction(pts, std::make_pair(0.0f, 255.0f));
+}
+
+// The peer's view: eye on the -z axis at twice the box width from its centre, 53.13 deg fov.
+Camera peerCamera(const Volume& vol) {
+  const WorldBox b = worldBox(vol);
+  const std::array<float, 3> c{(b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2,
+                               (b.lo[2] + b.hi[2]) / 2};
+  const float width = b.hi[0] - b.lo[0];
+  return Camera::lookAt({c[0], c[1], c[2] - 2 * width}, c, {0, 1, 0}, 53.13f);
+}
+
+// Stage 1 on the host for the whole frame (the bench times stage 2 alone).
+struct HostLists {
+  accel::Worklist w;
+  cuda::WorklistInput in;
+};
+std::unique_ptr<HostLists> buildLists(const Volume& vol, const core::FrameParams& f,
+                                      const std::vector<core::Vec4>& table, EssMode mode) {
+  auto h = std::make_unique<HostLists>();
+  const accel::MinMaxOctree tree = accel::MinMaxOctree::build(vol);
+  const auto ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march,
+                                                      tree.finiteMagnitude());
+  accel::WorklistBuildOptions wo;
+  wo.mode = mode;
+  accel::WorklistBuilder(tree).build(f, ranges, 0, f.tiles.tileCount(), wo, h->w);
+  h->in = cuda::WorklistInput{h->w.view(), size_t(h->w.regionCount()), h->w.segments.size()};
+  return h;
+}
+
 Result measure(cuda::FrameRenderer& r, const Volume& vol, const Config& c, const Args& a) {
   RenderOptions o;
   o.width = o.height = c.image;
@@ -104,10 +150,16 @@ Result measure(cuda::FrameRenderer& r, const Volume& vol, const Config& c, const
   o.tileWidth = c.tileW;
   o.tileHeight = c.tileH;
   o.regionSize = c.k;
-  const TransferFunction tf = TransferFunction::preset("ct-soft-bone");
-  const Camera cam = Camera::orbit(vol, 30, 20);
+  o.ess = c.ess;
+  if (c.peer) o.terminationAlpha = 0.95f;
+  const TransferFunction tf =
+      c.peer ? peerTransferFunction() : TransferFunction::preset("ct-soft-bone");
+  const Camera cam = c.peer ? peerCamera(vol) : Camera::orbit(vol, 30, 20);
   const core::FrameParams f = makeFrameParams(vol, cam, tf, o);
   const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
+  std::unique_ptr<HostLists> lists;
+  if (c.ess != EssMode::None) lists = buildLists(vol, f, table, c.ess);
+  const cuda::WorklistInput* wl = lists ? &lists->in : nullptr;
   cuda::KernelOptions k;
   k.table = c.table;
   Result res;
@@ -115,15 +167,15 @@ Result measure(cuda::FrameRenderer& r, const Volume& vol, const Config& c, const
   if (!a.ncu) {  // one counting frame: every volume fetch, gradients included
     cuda::KernelOptions kc = k;
     kc.countFetches = true;
-    const cuda::FrameResult fr = r.render(f, table.data(), int(table.size()), nullptr, kc, nullptr);
+    const cuda::FrameResult fr = r.render(f, table.data(), int(table.size()), wl, kc, nullptr);
     res.samples = fr.samples;
     res.fetches = fr.fetches;
   }
   for (int i = 0; i < a.warmup; ++i)
-    r.render(f, table.data(), int(table.size()), nullptr, k, nullptr);
+    r.render(f, table.data(), int(table.size()), wl, k, nullptr);
   std::vector<double> ms;
   for (int i = 0; i < a.frames; ++i) {
-    const cuda::FrameResult fr = r.render(f, table.data(), int(table.size()), nullptr, k, nullptr);
+    const cuda::FrameResult fr = r.render(f, table.data(), int(table.size()), wl, k, nullptr);
     ms.push_back(fr.kernelMs);
     res.blockThreads = fr.blockThreads;
     res.sharedBytes = fr.sharedBytes;
@@ -137,6 +189,90 @@ Result measure(cuda::FrameRenderer& r, const Volume& vol, const Config& c, const
   res.minMs = ms.front();
   res.p90Ms = ms[std::min(ms.size() - 1, ms.size() * 9 / 10)];
   return res;
+}
+
+void record(const Result& res, double ceil, const Args& a, nlohmann::json& out) {
+  const Config& c = res.c;
+  const double gsps = double(res.samples) / (res.medianMs * 1e6);
+  const double gfps = double(res.fetches) / (res.medianMs * 1e6);
+  std::printf(
+      "  %-7s %4d^3 %4d^2 %-8s step %.1f tf %-7s tile %2dx%-2d k%d ess %-12s: %8.3f ms (min "
+      "%.3f, p90 %.3f)  %7.1f Gsamples/s  %7.1f Gfetch/s  %5.1f%% / %5.1f%% of ceiling\n",
+      c.group.c_str(), c.volume, c.image, c.shaded ? "shaded" : "unshaded", c.step,
+      tableName(c.table), c.tileW, c.tileH, c.k, std::string(toString(c.ess)).c_str(),
+      res.medianMs, res.minMs, res.p90Ms, gsps, gfps, ceil > 0 ? 100 * gsps / ceil : 0.0,
+      ceil > 0 ? 100 * gfps / ceil : 0.0);
+  std::fflush(stdout);
+  out["results"].push_back({{"group", c.group},
+                            {"volume", c.volume},
+                            {"image", c.image},
+                            {"shaded", c.shaded},
+                            {"step", c.step},
+                            {"table", tableName(c.table)},
+                            {"tile", {c.tileW, c.tileH}},
+                            {"k", c.k},
+                            {"ess", std::string(toString(c.ess))},
+                            {"median_ms", res.medianMs},
+                            {"min_ms", res.minMs},
+                            {"p90_ms", res.p90Ms},
+                            {"frames", a.frames},
+                            {"samples", res.samples},
+                            {"fetches", res.fetches},
+                            {"gsamples_per_s", gsps},
+                            {"gfetches_per_s", gfps},
+                            {"rays_per_s", double(c.image) * c.image / (res.medianMs * 1e-3)},
+                            {"ceiling_gsamples_per_s", ceil},
+                            {"fraction_of_ceiling_samples", ceil > 0 ? gsps / ceil : 0.0},
+                            {"fraction_of_ceiling_fetches", ceil > 0 ? gfps / ceil : 0.0},
+                            {"block_threads", res.blockThreads},
+                            {"shared_bytes", res.sharedBytes}});
+}
+
+double fractionNonZero(const Volume& v) {
+  uint64_t nz = 0;
+  for (uint64_t i = 0; i < v.voxelCount(); ++i)
+    nz += v.as<uint8_t>()[i] != 0;
+  return double(nz) / double(v.voxelCount());
+}
+
+// cuda-samples volumeRender's workload (issue 11): 512^3 u8 smooth field, 1024^2, one-voxel
+// step, no shading, its 9-entry TF, termination 0.95. The peer ran it in 0.858 ms (kernel only,
+// H100 80GB HBM3); goals: <= 0.43 ms without skipping; <= 0.17 ms with skipping on a volume
+// >= 80 % empty (the same field with values under a threshold zeroed).
+void measurePeer(cuda::FrameRenderer& r, const Args& a, nlohmann::json& out,
+                 std::vector<Result>& results) {
+  const int n = 512;
+  for (double emptyBelow : {0.0, 0.35}) {
+    const Volume vol = testing::gaussianField(n, emptyBelow);
+    const double nz = fractionNonZero(vol);
+    std::printf("\npeer workload: gaussian field %d^3 u8, values < %.2f zeroed: %.1f%% of voxels non-zero\n",
+                n, emptyBelow, 100 * nz);
+    out["peer_volumes"].push_back({{"empty_below", emptyBelow}, {"non_zero_fraction", nz}});
+    cuda::VolumeUpload up;
+    up.data = vol.data();
+    up.dims = {n, n, n};
+    up.type = cuda::VoxelKind::U8;
+    up.sampleScale = sampleScale(VoxelType::U8);
+    up.what = vol.source;
+    r.setVolume(up);
+    double ceil = 0;  // the trilinear oblique ceiling, as in the main matrix
+    for (const CeilingResult& cr : measureTextureCeiling(n, 21)) {
+      if (cr.what.find("trilinear") != std::string::npos &&
+          cr.what.find("oblique") != std::string::npos)
+        ceil = cr.gsamplesPerSecond;
+    }
+    for (cuda::TablePath t : {cuda::TablePath::Shared, cuda::TablePath::Texture}) {
+      for (EssMode e : {EssMode::None, EssMode::Conservative}) {
+        Config c{emptyBelow > 0 ? "peer-sparse" : "peer", n, 1024, false, 1.0f};
+        c.table = t;
+        c.peer = true;
+        c.ess = e;
+        Result res = measure(r, vol, c, a);
+        record(res, ceil, a, out);
+        results.push_back(res);
+      }
+    }
+  }
 }
 
 int run(const Args& a) {
@@ -156,6 +292,7 @@ int run(const Args& a) {
   std::map<int, double> ceiling;  // trilinear oblique Gsamples/s per volume size
   std::vector<Result> results;
   std::shared_ptr<Volume> prev;
+  if (a.peer && !a.ncu) measurePeer(r, a, out, results);  // first: the headline figure
 
   for (int n : a.ncu ? std::vector<int>{512} : a.volumes) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -227,38 +364,7 @@ int run(const Args& a) {
     for (const Config& c : configs) {
       Result res = measure(r, *vol, c, a);
       results.push_back(res);
-      const double gsps = double(res.samples) / (res.medianMs * 1e6);
-      const double gfps = double(res.fetches) / (res.medianMs * 1e6);
-      const double ceil = ceiling.count(n) ? ceiling[n] : 0.0;
-      std::printf(
-          "  %-7s %4d^3 %4d^2 %-8s step %.1f tf %-7s tile %2dx%-2d k%d: %8.3f ms (min %.3f, p90 "
-          "%.3f)  %7.1f Gsamples/s  %7.1f Gfetch/s  %5.1f%% / %5.1f%% of ceiling\n",
-          c.group.c_str(), n, c.image, c.shaded ? "shaded" : "unshaded", c.step, tableName(c.table),
-          c.tileW, c.tileH, c.k, res.medianMs, res.minMs, res.p90Ms, gsps, gfps,
-          ceil > 0 ? 100 * gsps / ceil : 0.0, ceil > 0 ? 100 * gfps / ceil : 0.0);
-      std::fflush(stdout);
-      out["results"].push_back({{"group", c.group},
-                                {"volume", n},
-                                {"image", c.image},
-                                {"shaded", c.shaded},
-                                {"step", c.step},
-                                {"table", tableName(c.table)},
-                                {"tile", {c.tileW, c.tileH}},
-                                {"k", c.k},
-                                {"median_ms", res.medianMs},
-                                {"min_ms", res.minMs},
-                                {"p90_ms", res.p90Ms},
-                                {"frames", a.frames},
-                                {"samples", res.samples},
-                                {"fetches", res.fetches},
-                                {"gsamples_per_s", gsps},
-                                {"gfetches_per_s", gfps},
-                                {"rays_per_s", double(c.image) * c.image / (res.medianMs * 1e-3)},
-                                {"ceiling_gsamples_per_s", ceil},
-                                {"fraction_of_ceiling_samples", ceil > 0 ? gsps / ceil : 0.0},
-                                {"fraction_of_ceiling_fetches", ceil > 0 ? gfps / ceil : 0.0},
-                                {"block_threads", res.blockThreads},
-                                {"shared_bytes", res.sharedBytes}});
+      record(res, ceiling.count(n) ? ceiling[n] : 0.0, a, out);
     }
     prev = vol;
   }

@@ -23,6 +23,11 @@ Volume linearField(Dims dims, float c0, float cx, float cy, float cz);
 // Mostly empty: count Gaussian blobs of random centre/size in a zero background (u8).
 Volume sparseBlobs(int n, int count, uint32_t seed);
 
+// The peer workload's smooth field (cuda-samples volumeRender comparison, issue 11): the sum of 12
+// fixed Gaussians over [-1,1]^3 at voxel centres, clamped to [0,1], quantised to u8 (71 % of the
+// voxels non-zero at 512^3). emptyBelow > 0 zeroes values under it (a mostly empty variant).
+Volume gaussianField(int n, double emptyBelow = 0);
+
 // Uniform random voxels in [lo, hi] of the given type.
 Volume randomVolume(Dims dims, VoxelType type, uint32_t seed, double lo = 0, double hi = 255);
 
