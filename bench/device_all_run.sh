@@ -114,14 +114,16 @@ log "web latency (cuda)"
     sleep 0.2
   done
   head -3 /tmp/serve.log
-  for c in 1 8; do
-    echo "== 512x512, $c client(s)"
-    timeout 12 $B/volcast_ws_client --port "$port" --clients $c --frames 100 --final-every 20 \
-      --size 512x512 --timeout-s 10 --json "$RES/latency-512-c$c.json"
+  for size in 1024 512; do
+    for c in 1 8; do
+      echo "== ${size}x${size}, $c client(s)"
+      timeout 12 $B/volcast_ws_client --port "$port" --clients $c --frames 100 --final-every 20 \
+        --size ${size}x${size} --timeout-s 10 --json "$RES/latency-$size-c$c.json"
+    done
   done
   kill $pid
 ) >"$RES/latency.log" 2>&1
-tail -12 "$RES/latency.log" >>"$RES/summary.log"
+tail -24 "$RES/latency.log" >>"$RES/summary.log"
 # 6. issue 5: what limits the kernel (ncu works there with --clock-control none).
 pack
 log "ncu"
