@@ -3,6 +3,15 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Parsers of hostile input we do not write ourselves: XML (VTI) and zip (zip'd DICOM series).
+# libzip by header and library: Debian's libzip CMake package names tools (zipcmp, ...) that the
+# -dev package does not install.
+find_package(pugixml REQUIRED)
+find_path(VOLCAST_LIBZIP_INCLUDE zip.h REQUIRED)
+find_library(VOLCAST_LIBZIP_LIB zip REQUIRED)
+add_library(volcast_libzip INTERFACE IMPORTED)
+set_target_properties(volcast_libzip PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${VOLCAST_LIBZIP_INCLUDE}"
+                                                INTERFACE_LINK_LIBRARIES "${VOLCAST_LIBZIP_LIB}")
 find_package(CLI11 CONFIG QUIET)
 if(NOT TARGET CLI11::CLI11)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)

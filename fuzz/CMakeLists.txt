@@ -16,6 +16,9 @@ set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(pugixml REQUIRED)
+find_path(FUZZ_LIBZIP_INCLUDE zip.h REQUIRED)  # not libzip's CMake package (see the main build)
+find_library(FUZZ_LIBZIP_LIB zip REQUIRED)
 
 # The library code under test, instrumented for coverage (fuzzer-no-link) and ASan + UBSan.
 set(san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -25,7 +28,9 @@ add_library(volcast_fuzz_lib STATIC ${model_sources} ${io_sources})
 target_include_directories(volcast_fuzz_lib PUBLIC ${root}/include ${root}/src)
 target_compile_options(volcast_fuzz_lib PUBLIC ${san} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(volcast_fuzz_lib PUBLIC ${san})
-target_link_libraries(volcast_fuzz_lib PUBLIC ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(volcast_fuzz_lib PUBLIC ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json
+                      pugixml::pugixml ${FUZZ_LIBZIP_LIB})
+target_include_directories(volcast_fuzz_lib SYSTEM PUBLIC ${FUZZ_LIBZIP_INCLUDE})
 
 # NIfTI goes through nifticlib: fuzzed when it is installed.
 find_path(FUZZ_NIFTI_INCLUDE nifti2_io.h PATH_SUFFIXES nifti)

@@ -15,7 +15,8 @@ target_link_libraries(volcast_model PUBLIC volcast_core PRIVATE nlohmann_json::n
 # io: one file per format.
 file(GLOB VOLCAST_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 add_library(volcast_io STATIC ${VOLCAST_IO_SOURCES})
-target_link_libraries(volcast_io PUBLIC volcast_model PRIVATE PNG::PNG ZLIB::ZLIB volcast_warnings)
+target_link_libraries(volcast_io PUBLIC volcast_model PRIVATE PNG::PNG ZLIB::ZLIB pugixml::pugixml
+                      volcast_libzip volcast_warnings)
 include(${CMAKE_CURRENT_SOURCE_DIR}/io/optional_formats.cmake OPTIONAL)
 
 # accel: min-max octree, opacity range table, work-list builder (stage 1).

@@ -84,4 +84,34 @@ std::array<int, 2> parseSize(const std::string& flag, const std::string& text) {
   return {parseSide(text.substr(0, x)), parseSide(text.substr(x + 1))};
 }
 
+namespace {
+std::string finiteNumber(std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() && !std::isfinite(v)) return "expected a finite number, found " + text;
+  return "";
+}
+std::string notNegative(std::string& text) {
+  const std::size_t first = text.find_first_not_of(" \t");
+  if (first != std::string::npos && text[first] == '-') {
+    return "expected a number >= 0, found " + text;
+  }
+  return "";
+}
+}  // namespace
+
+void guardNumericOptions(CLI::App& app) {
+  for (CLI::Option* o : app.get_options()) {
+    const std::string type = o->get_type_name();
+    if (type == "FLOAT") o->check(CLI::Validator(finiteNumber, "", "finite"));
+    if (type == "UINT") o->check(CLI::Validator(notNegative, "", "non-negative"));
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    guardNumericOptions(*sub);
+}
+
+std::string failureMessage(const CLI::App* app, const CLI::Error& e) {
+  return "volcast: error: " + CLI::FailureMessage::simple(app, e);
+}
+
 }  // namespace volcast::cli

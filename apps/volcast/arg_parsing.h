@@ -1,6 +1,7 @@
 // Parsing of the CLI's compound values (WxH, X,Y,Z, ...) with Usage errors that name the flag.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -14,5 +15,12 @@ std::vector<double> parseNumberList(const std::string& flag, const std::string& 
 std::vector<int64_t> parseIntegerList(const std::string& flag, const std::string& text,
                                       size_t count);
 std::array<int, 2> parseSize(const std::string& flag, const std::string& text);  // "WxH"
+
+// One policy for every numeric option of every command (main.cpp applies it after the commands
+// register): floating-point values must be finite (CLI11 takes "nan" and "inf" as numbers),
+// unsigned ones must not be negative (CLI11 would wrap -5 to 2^64-5). Both are usage errors.
+void guardNumericOptions(CLI::App& app);
+// Parse errors printed as "volcast: error: ..." like every other error.
+std::string failureMessage(const CLI::App* app, const CLI::Error& e);
 
 }  // namespace volcast::cli

@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -25,7 +24,9 @@
 #include "bench_measure.h"
 #include "commands.h"
 #include "volcast/error.h"
+#include "volcast/input_file.h"
 #include "volcast/io.h"
+#include "volcast/output_file.h"
 #include "volcast/renderer.h"
 #include "volcast_testing/procedural.h"
 
@@ -65,8 +66,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 
 std::vector<Dataset> loadManifest(const std::string& path) {
   std::vector<Dataset> out;
-  std::ifstream in(path);
-  if (!in) throwBadInput(path, "manifest", "a readable file", "cannot open");
+  std::istringstream in(readInputFile(path, uint64_t(1) << 20, "manifest"));
   std::string line;
   int lineNo = 0;
   while (std::getline(in, line)) {
@@ -497,21 +497,15 @@ int runBench(const BenchArgs& args) {
   top.add("frames", args.frames).add("warmup", args.warmup).add("image", args.image);
   top.add("results", b.results).add("timelines", b.timelines).add("skipped", b.skippedList);
   const std::string jsonPath = args.out + "/bench.json", mdPath = args.out + "/bench.md";
-  {
-    std::ofstream j(jsonPath);
-    j << top.str() << "\n";
-    if (!j) throw Error(ErrorKind::Runtime, "bench: writing " + jsonPath + " failed");
-  }
-  {
-    std::ofstream m(mdPath);
-    m << "# volcast bench\n\n- device: " << device << "\n- cpu: " << b.cpu->deviceName() << " ("
-      << std::thread::hardware_concurrency() << " hardware threads)\n- date: " << utcNow()
-      << "\n- command: `" << args.command << "`\n- frames: median of " << args.frames << " after "
-      << args.warmup << " warm-up (CPU backend: " << args.cpuFrames
-      << "); work lists rebuilt every frame unless the variant says reuse\n"
-      << b.report.markdown();
-    if (!m) throw Error(ErrorKind::Runtime, "bench: writing " + mdPath + " failed");
-  }
+  writeFileAtomically(jsonPath, top.str() + "\n", "--out");
+  std::ostringstream m;
+  m << "# volcast bench\n\n- device: " << device << "\n- cpu: " << b.cpu->deviceName() << " ("
+    << std::thread::hardware_concurrency() << " hardware threads)\n- date: " << utcNow()
+    << "\n- command: `" << args.command << "`\n- frames: median of " << args.frames << " after "
+    << args.warmup << " warm-up (CPU backend: " << args.cpuFrames
+    << "); work lists rebuilt every frame unless the variant says reuse\n"
+    << b.report.markdown();
+  writeFileAtomically(mdPath, m.str(), "--out");
   std::printf("\nwrote %s and %s (%.0f s)\n", jsonPath.c_str(), mdPath.c_str(),
               std::chrono::duration<double>(Clock::now() - b.start).count());
   return 0;

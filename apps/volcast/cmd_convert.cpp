@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
+#include "volcast/output_file.h"
 #include "volume_source.h"
 
 namespace volcast::cli {
@@ -19,15 +20,22 @@ struct ConvertArgs {
 };
 
 int runConvert(const ConvertArgs& a) {
-  std::string ext = std::filesystem::path(a.output).extension().string();
-  for (char& c : ext)
-    c = char(std::tolower((unsigned char)c));
+  const std::string ext = outputExtension(a.output);
   if (ext != ".nrrd" && ext != ".nhdr") {
     throw Error(ErrorKind::Usage,
                 "OUTPUT: expected a .nrrd or .nhdr path, found '" + a.output + "'");
   }
+  const NrrdEncoding encoding = a.encoding == "raw" ? NrrdEncoding::Raw : NrrdEncoding::Gzip;
+  // Checked before loading, and once loaded against every file read (detached data included).
+  const auto checkOutputs = [&] {
+    const auto files = nrrdOutputFiles(a.output, encoding);
+    for (std::size_t i = 0; i < files.size(); ++i)
+      checkOutputPath(files[i], i == 0 ? "OUTPUT" : "OUTPUT's detached data file");
+  };
+  checkOutputs();
   std::shared_ptr<Volume> v = loadVolumeSource(a.source);
-  writeNrrd(a.output, *v, a.encoding == "raw" ? NrrdEncoding::Raw : NrrdEncoding::Gzip);
+  checkOutputs();
+  writeNrrd(a.output, *v, encoding);
   const Dims d = v->dims();
   std::printf("wrote %s\n  %lldx%lldx%lld %s, %s encoding\n",
               std::filesystem::absolute(a.output).string().c_str(), (long long)d.x, (long long)d.y,

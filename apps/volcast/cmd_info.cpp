@@ -48,11 +48,13 @@ int printFormats() {
 int runInfo(const InfoArgs& a) {
   if (a.formats) return printFormats();
   const auto t0 = std::chrono::steady_clock::now();
-  std::shared_ptr<Volume> v = loadVolumeSource(a.source);
+  uint64_t replaced = 0;  // NaN/Inf voxels, replaced at load (the summary sees none)
+  std::shared_ptr<Volume> v = loadVolumeSource(a.source, &replaced);
   const double loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  const VolumeSummary s = summarizeVolume(
+  VolumeSummary s = summarizeVolume(
       *v, a.bins, std::isnan(a.threshold) ? std::nullopt : std::optional<double>(a.threshold));
+  s.nonFinite += replaced;
   const Dims d = v->dims();
   LoadOptions detectOptions;
   if (!a.source.format.empty()) detectOptions.format = a.source.format;

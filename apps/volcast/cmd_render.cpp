@@ -12,6 +12,8 @@
 #include "volcast/error.h"
 #include "volcast/gpu_memory.h"
 #include "volcast/io.h"
+#include "volcast/mapped_volume.h"
+#include "volcast/output_file.h"
 #include "volcast/renderer.h"
 #include "volume_source.h"
 
@@ -40,6 +42,21 @@ std::string presetList() {
   for (const std::string& n : TransferFunction::presetNames())
     names += (names.empty() ? "" : ", ") + n;
   return names;
+}
+
+// The outputs, checked before the volume loads (paths, formats) and again once it has, before
+// rendering (no output may be a file the load read, detached data included).
+void checkOutputs(const RenderArgs& a) {
+  imageFormatFor(a.output, "-o");
+  checkOutputPath(a.output, "-o");
+  if (!a.timeline.empty()) {
+    const std::string ext = outputExtension(a.timeline);
+    if (ext != ".json" && ext != ".csv") {
+      throw Error(ErrorKind::Usage,
+                  "--timeline: expected a .json or .csv path, found '" + a.timeline + "'");
+    }
+    checkOutputPath(a.timeline, "--timeline");
+  }
 }
 
 Backend parseBackend(const std::string& s) {
@@ -90,6 +107,7 @@ int runRender(const RenderArgs& a) {
     o.lightDirection = std::array<float, 3>{float(l[0]), float(l[1]), float(l[2])};
   }
   o.validate();  // refuse bad options before loading a large volume
+  checkOutputs(a);
   const auto cam = parseNumberList("--camera", a.camera, 2, 3);
   if (cam.size() == 3 && !(cam[2] > 0)) {
     throw Error(ErrorKind::Usage,
@@ -110,6 +128,7 @@ int runRender(const RenderArgs& a) {
   std::unique_ptr<Renderer> renderer = Renderer::create(parseBackend(a.backend), memory);
 
   std::shared_ptr<Volume> volume = a.mmap ? mapVolumeSource(a.source) : loadVolumeSource(a.source);
+  checkOutputs(a);
   if (o.mode == RenderMode::Iso) {
     // Default iso value: the middle of the TF window.
     const auto [lo, hi] = tf.resolveWindow(*volume);
@@ -121,6 +140,7 @@ int runRender(const RenderArgs& a) {
   renderer->setVolume(volume);
   RenderStats stats;
   const Image image = renderer->render(camera, tf, o, &stats);
+  checkMappedFilesIntact();  // --mmap: a file truncated while rendering is an error, not an image
   writeImage(a.output, image, a.bits);  // .exr: OpenEXR float (half with --bits 16)
   const std::string path = std::filesystem::absolute(a.output).string();
   // Which backend ran and on what: CPU threads, or the GPU card.
@@ -155,14 +175,10 @@ int runRender(const RenderArgs& a) {
     }
   }
   if (!a.timeline.empty()) {
-    const bool csv = a.timeline.size() >= 4 && a.timeline.substr(a.timeline.size() - 4) == ".csv";
-    std::FILE* out = std::fopen(a.timeline.c_str(), "wb");
-    if (!out) throw Error(ErrorKind::Runtime, "--timeline: cannot write " + a.timeline);
-    const std::string text = csv ? stats.streaming.timelineCsv() : stats.streaming.timelineJson();
-    const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-    if (std::fclose(out) != 0 || !ok) {
-      throw Error(ErrorKind::Runtime, "--timeline: writing " + a.timeline + " failed");
-    }
+    const bool csv = outputExtension(a.timeline) == ".csv";
+    writeFileAtomically(a.timeline,
+                        csv ? stats.streaming.timelineCsv() : stats.streaming.timelineJson(),
+                        "--timeline");
     std::printf("wrote %s\n", a.timeline.c_str());
   }
   return 0;
@@ -177,7 +193,8 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
   // A flag given twice takes the last value (scripts pass defaults that users may override).
   cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   addVolumeSourceOptions(*cmd, args->source);
-  cmd->add_option("-o,--output", args->output, "Output PNG path")->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "Output image: .png, or .exr (OpenEXR)")
+      ->capture_default_str();
   cmd->add_option("--tf", args->tf,
                   "Transfer function: a preset (" + presetList() +
                       ") or a JSON file (default: phantom for the built-in volume, ct-soft-bone "

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "arg_parsing.h"
 #include "commands.h"
 #include "volcast/error.h"
 
@@ -12,6 +13,8 @@ int main(int argc, char** argv) {
   volcast::cli::CommandAction action;
   for (volcast::cli::AddCommand add : volcast::cli::registeredCommands())
     add(app, action);
+  volcast::cli::guardNumericOptions(app);
+  app.failure_message(volcast::cli::failureMessage);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

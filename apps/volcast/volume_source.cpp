@@ -22,7 +22,7 @@ void addVolumeSourceOptions(CLI::App& cmd, VolumeSourceArgs& a) {
       ->check(CLI::Range(8, 1024));
 }
 
-std::shared_ptr<Volume> loadVolumeSource(const VolumeSourceArgs& a) {
+std::shared_ptr<Volume> loadVolumeSource(const VolumeSourceArgs& a, uint64_t* nonFinite) {
   std::shared_ptr<Volume> v;
   if (a.file.empty()) {
     v = std::make_shared<Volume>(testing::sheppLogan(a.demoSize));
@@ -53,7 +53,9 @@ std::shared_ptr<Volume> loadVolumeSource(const VolumeSourceArgs& a) {
     }
     v = std::make_shared<Volume>(loadVolume(a.file, opt));
   }
-  if (const uint64_t bad = v->replaceNonFinite()) {
+  const uint64_t bad = v->replaceNonFinite();
+  if (nonFinite) *nonFinite = bad;
+  if (bad) {
     std::fprintf(
         stderr, "volcast: warning: %s: %llu NaN/Inf voxels treated as empty (set to the minimum)\n",
         v->source.c_str(), (unsigned long long)bad);

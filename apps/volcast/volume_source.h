@@ -19,7 +19,9 @@ struct VolumeSourceArgs {
 
 // Adds FILE and the raw/format/demo flags to a subcommand.
 void addVolumeSourceOptions(CLI::App& cmd, VolumeSourceArgs& args);
-// Loads it; NaN/Inf in float volumes are replaced (with a warning on stderr).
-std::shared_ptr<Volume> loadVolumeSource(const VolumeSourceArgs& args);
+// Loads it; NaN/Inf in float volumes are replaced (with a warning on stderr, and their count in
+// *nonFinite when given).
+std::shared_ptr<Volume> loadVolumeSource(const VolumeSourceArgs& args,
+                                         uint64_t* nonFinite = nullptr);
 
 }  // namespace volcast::cli

@@ -66,9 +66,13 @@ std::vector<FormatSupport> volumeFormats();
 
 // NRRD output (attached .nrrd, or .nhdr with a detached .raw / .raw.gz next to it), LPS space
 // directions and origin from the volume's geometry.
+// Written atomically (output_file.h); never over a file that was read.
 enum class NrrdEncoding { Raw, Gzip };
 void writeNrrd(const std::string& path, const Volume& volume,
                NrrdEncoding encoding = NrrdEncoding::Gzip);
+// The files writeNrrd would write: path, and for a .nhdr its detached data file.
+std::vector<std::string> nrrdOutputFiles(const std::string& path,
+                                         NrrdEncoding encoding = NrrdEncoding::Gzip);
 
 // 8-bit sRGB or 16-bit linear PNG, RGBA.
 void writePng(const std::string& path, const Image& image, int bitDepth = 8);
@@ -82,15 +86,20 @@ bool exrAvailable() noexcept;
 // Reads an OpenEXR RGBA file (tests, tools).
 Image readExr(const std::string& path);
 
-// Render output by extension: .exr -> OpenEXR (bitDepth 16: half, else float), anything else ->
-// PNG with bitDepth 8 or 16.
+// The image format an output path names by its extension: .png or .exr. Anything else is a
+// Usage error naming the flag (never silently PNG); .exr without OpenEXR is a Runtime error.
+enum class ImageFormat { Png, Exr };
+ImageFormat imageFormatFor(const std::string& path, const std::string& flag = "-o");
+
+// Render output by extension (imageFormatFor): OpenEXR (bitDepth 16: half, else float) or PNG
+// with bitDepth 8 or 16. Every image writer writes atomically (output_file.h).
 void writeImage(const std::string& path, const Image& image, int bitDepth = 8);
 
 // What `volcast info` prints: value statistics of a volume.
 struct VolumeSummary {
   ValueRange range;
   double mean = 0, stddev = 0;
-  std::array<double, 5> percentiles{};  // 1, 25, 50, 75, 99 % (from the histogram)
+  std::array<double, 5> percentiles{};  // 1, 25, 50, 75, 99 %: exact (nearest rank)
   std::vector<uint64_t> histogram;      // equal-width bins over range
   double threshold = 0;                 // the emptiness threshold used
   double fractionBelow = 0;             // voxels <= threshold / all voxels

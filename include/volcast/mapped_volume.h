@@ -25,4 +25,9 @@ Volume mapNrrdVolume(const std::string& path);
 // .nrrd/.nhdr by name; anything else as raw, which needs `raw`.
 Volume mapVolumeFile(const std::string& path, const std::optional<RawParams>& raw);
 
+// A mapped file that shrank while mapped (another process truncated it) reads as zeros past
+// its new end instead of raising SIGBUS; this throws BadInput naming such a file. Call it after
+// rendering and before writing anything.
+void checkMappedFilesIntact();
+
 }  // namespace volcast

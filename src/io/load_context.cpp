@@ -36,4 +36,19 @@ std::string LoadContext::resolve(const std::string& name, const std::string& fie
   return (p.is_absolute() ? p : baseDir / p).string();
 }
 
+std::shared_ptr<MappedFile> LoadContext::open(const std::string& file,
+                                              const std::string& field) const {
+  return MappedFile::open(file, maxBytes, field);
+}
+
+std::shared_ptr<MappedFile> LoadContext::openDetached(const std::string& name,
+                                                      const std::string& field) const {
+  const std::string p = resolve(name, field);
+  try {
+    return open(p, "file");
+  } catch (const Error& e) {
+    throwBadInput(path, field, "a readable detached data file", e.what());
+  }
+}
+
 }  // namespace volcast::io

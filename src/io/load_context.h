@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "io/mapped_file.h"
 #include "io/progress.h"
 #include "volcast/io.h"
 
@@ -26,6 +27,12 @@ struct LoadContext {
   // A detached file named in a header, relative to baseDir unless absolute. Throws when
   // external files are not allowed.
   std::string resolve(const std::string& name, const std::string& field) const;
+  // Reads a file through the input guard, at most maxBytes (a folder, FIFO, device or a file
+  // larger than the ceiling is BadInput naming path and field).
+  std::shared_ptr<MappedFile> open(const std::string& file, const std::string& field) const;
+  // resolve + open, for a detached data file named in a header field; errors name the header.
+  std::shared_ptr<MappedFile> openDetached(const std::string& name,
+                                           const std::string& field) const;
 };
 
 }  // namespace volcast::io

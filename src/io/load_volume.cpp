@@ -8,6 +8,7 @@
 #include "io/streams.h"
 #include "io/text_fields.h"
 #include "volcast/error.h"
+#include "volcast/input_file.h"
 #include "volcast/io.h"
 
 namespace volcast {
@@ -179,7 +180,7 @@ std::string detectVolumeFormat(const std::string& path, const LoadOptions& optio
   std::error_code ec;
   if (fs::is_regular_file(path, ec)) {
     try {
-      const auto m = io::MappedFile::open(path);
+      const auto m = io::MappedFile::openPrefix(path, 1 << 16);
       const std::string byMagic = formatByMagic(m->bytes());
       if (!byMagic.empty()) return byMagic;
     } catch (const Error&) {
@@ -206,9 +207,7 @@ std::vector<FormatSupport> volumeFormats() {
 }
 
 Volume loadVolume(const std::string& path, const LoadOptions& options) {
-  if (!fs::exists(path)) {
-    throwBadInput(path, "file", "an existing volume file", "no such file or directory");
-  }
+  requireExistingPath(path, "file");  // a missing file or a symlink loop: exit 2
   std::string format = detectVolumeFormat(path, options);
   if (options.format && !options.format->empty() && format.empty()) {
     throw Error(ErrorKind::Usage,
@@ -219,7 +218,7 @@ Volume loadVolume(const std::string& path, const LoadOptions& options) {
   io::LoadContext ctx(options, path);
   try {
     if (format == "raw") {
-      if (options.raw) return io::readRawWith(io::MappedFile::open(path), *options.raw, ctx);
+      if (options.raw) return io::readRawWith(ctx.open(path, "file"), *options.raw, ctx);
       return io::readRawDescribed(path, ctx);
     }
     if (fs::is_directory(path)) {
@@ -227,7 +226,7 @@ Volume loadVolume(const std::string& path, const LoadOptions& options) {
         const std::string index = (fs::path(path) / "index.json").string();
         io::LoadContext dirCtx(options, index);
         dirCtx.baseDir = path;
-        return io::readVtkJs(io::MappedFile::open(index), dirCtx);
+        return io::readVtkJs(dirCtx.open(index, "file"), dirCtx);
       }
       if (format == "dicom") {
 #ifdef VOLCAST_WITH_DICOM
@@ -258,7 +257,7 @@ Volume loadVolume(const std::string& path, const LoadOptions& options) {
                     "--dims/--type)",
                     "an unrecognised file");
     }
-    return readFile(format, path, io::MappedFile::open(path), ctx);
+    return readFile(format, path, ctx.open(path, "file"), ctx);
   } catch (const Error&) {
     throw;
   } catch (const std::bad_alloc&) {

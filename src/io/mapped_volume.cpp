@@ -14,41 +14,43 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "io/mapped_file.h"
+#include "io/mapping_guard.h"
+#include "io/placement.h"
 #include "volcast/error.h"
+#include "volcast/input_file.h"
 
 namespace volcast {
 
 namespace {
 
-// The mapping, owned by the volumes that wrap it.
+constexpr std::size_t kMaxHeaderBytes = 1 << 20;
+
+// The mapping, owned by the volumes that wrap it; guarded against the file shrinking.
 struct Mapping {
   void* base = MAP_FAILED;
   std::size_t size = 0;
+  int guard = -1;
   ~Mapping() {
+    io::unguardMapping(guard);
     if (base != MAP_FAILED) ::munmap(base, size);
   }
 };
 
 std::shared_ptr<Mapping> mapFile(const std::string& path, uint64_t* size) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throwBadInput(path, "file", "a readable file", std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size <= 0) {
-    const std::string why = S_ISDIR(st.st_mode) ? "a directory" : "not a non-empty regular file";
-    ::close(fd);
-    throwBadInput(path, "file", "a regular file to memory-map", why);
-  }
+  const InputFile in(path);  // a regular file, recorded as an input
+  if (in.size() == 0) throwBadInput(path, "file", "a non-empty file to memory-map", "0 bytes");
   auto m = std::make_shared<Mapping>();
-  m->size = std::size_t(st.st_size);
-  m->base = ::mmap(nullptr, m->size, PROT_READ, MAP_SHARED, fd, 0);
-  const int err = errno;
-  ::close(fd);
-  if (m->base == MAP_FAILED) throwBadInput(path, "file", "a mappable file", std::strerror(err));
-  *size = uint64_t(st.st_size);
+  m->size = std::size_t(in.size());
+  m->base = ::mmap(nullptr, m->size, PROT_READ, MAP_SHARED, in.fd(), 0);
+  if (m->base == MAP_FAILED) {
+    throwBadInput(path, "file", "a mappable file", std::strerror(errno));
+  }
+  m->guard = io::guardMapping(m->base, m->size, path);
+  *size = in.size();
   return m;
 }
 
@@ -136,6 +138,7 @@ std::vector<double> numbers(const std::string& path, const std::string& field,
 
 Volume mapRawVolume(const std::string& path, const RawParams& p) {
   checkDims(path, "dims", p.dims);
+  io::checkSpacing(path, "--spacing", {p.spacing[0], p.spacing[1], p.spacing[2]}, p.dims);
   uint64_t size = 0;
   auto m = mapFile(path, &size);
   const long double need = (long double)p.dims.x * p.dims.y * p.dims.z * voxelSize(p.type);
@@ -155,8 +158,10 @@ Volume mapRawVolume(const std::string& path, const RawParams& p) {
 }
 
 Volume mapNrrdVolume(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throwBadInput(path, "file", "a readable NRRD file", "cannot open");
+  // The header, read (not mapped) from the first bytes of the file.
+  const auto head = io::MappedFile::openPrefix(path, kMaxHeaderBytes);
+  std::istringstream in(std::string(reinterpret_cast<const char*>(head->bytes().data()),
+                                    head->size()));
   std::string line;
   if (!std::getline(in, line) || line.rfind("NRRD000", 0) != 0) {
     throwBadInput(path, "magic", "NRRD0001..NRRD0005", "'" + line.substr(0, 16) + "'");
@@ -226,7 +231,8 @@ Volume mapNrrdVolume(const std::string& path) {
   if (lineSkip != 0) {
     throwBadInput(path, "line skip", "0 (to map in place)", std::to_string(lineSkip));
   }
-  std::array<float, 3> spacing{1, 1, 1};
+  std::array<double, 3> spacing{1, 1, 1};
+  std::string spacingField = "spacings";
   if (!directions.empty()) {
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) {
@@ -237,19 +243,16 @@ Volume mapNrrdVolume(const std::string& path) {
                         "a rotated or flipped frame");
         }
       }
-      spacing[size_t(r)] = float(directions[size_t(r * 4)]);
+      spacing[size_t(r)] = directions[size_t(r * 4)];
     }
+    spacingField = "space directions";
   } else if (!spacings.empty()) {
-    for (int a = 0; a < 3; ++a) {
-      if (!(spacings[size_t(a)] > 0) || !std::isfinite(spacings[size_t(a)])) {
-        throwBadInput(path, "spacings", "positive finite values",
-                      std::to_string(spacings[size_t(a)]));
-      }
-      spacing[size_t(a)] = float(spacings[size_t(a)]);
-    }
+    for (int a = 0; a < 3; ++a)  // NaN: NRRD's "not known", taken as 1 (as the loader does)
+      spacing[size_t(a)] = std::isnan(spacings[size_t(a)]) ? 1.0 : spacings[size_t(a)];
   }
   const Dims dims{int64_t(sizes[0]), int64_t(sizes[1]), int64_t(sizes[2])};
   checkDims(path, "sizes", dims);
+  io::checkSpacing(path, spacingField, spacing, dims);
   const uint64_t dataBytes = uint64_t(dims.count()) * voxelSize(*type);
   std::string dataPath = path;
   uint64_t offset = 0;
@@ -282,7 +285,8 @@ Volume mapNrrdVolume(const std::string& path) {
                       std::to_string(dims.z) + ")",
                   std::to_string(size) + " bytes");
   }
-  return wrapMapped(path, m, offset, dims, *type, spacing,
+  return wrapMapped(path, m, offset, dims, *type,
+                    {float(spacing[0]), float(spacing[1]), float(spacing[2])},
                     {float(origin[0]), float(origin[1]), float(origin[2])});
 }
 

@@ -157,6 +157,7 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
   for (std::size_t i = 0; i < nd3; ++i)
     d3[i] = dims[i];
   g.dims = {d3[0], d3[1], d3[2]};
+  g.spacingField = "ElementSpacing";
   const std::string* sp = get("elementspacing");
   if (!sp) sp = get("elementsize");
   if (sp) {
@@ -231,12 +232,8 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
     }
     if (names.empty()) throwBadInput(ctx.path, "ElementDataFile", "file names", "an empty LIST");
     for (const auto& n : names) {
-      const std::string p = ctx.resolve(n, "ElementDataFile");
-      try {
-        parts.push_back({MappedFile::open(p), 0, p});
-      } catch (const Error& e) {
-        throwBadInput(ctx.path, "ElementDataFile", "a readable data file", e.what());
-      }
+      const auto df = ctx.openDetached(n, "ElementDataFile");
+      parts.push_back({df, 0, df->name()});
     }
   }
   const uint64_t count = uint64_t(g.dims.count());
@@ -293,7 +290,6 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
   Progress progress = ctx.progress(total);
   uint64_t base = 0;
   for (const auto& p : parts) {
-    p.file->adviseSequential();
     const auto data = p.file->bytes().subspan(std::min(p.offset, p.file->size()));
     if (!binary) {
       AsciiNumbers numbers({reinterpret_cast<const char*>(data.data()), data.size()}, p.name,

@@ -80,6 +80,7 @@ Volume readMgh(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   g.dims = {dims[0], dims[1], dims[2]};
   Mat3 ras{-1, 0, 0, 0, 0, 1, 0, -1, 0};  // FreeSurfer's default when goodRASFlag is off: LIA
   std::array<double, 3> cRas{0, 0, 0};
+  g.spacingField = "spacing (xsize, ysize, zsize)";
   if (goodRas) {
     for (int a = 0; a < 3; ++a) {
       g.spacing[a] = beFloat(h + 30 + 4 * a);
@@ -112,7 +113,6 @@ Volume readMgh(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     if (auto v = tryWrapMapped(spec, f, kHeaderBytes, ctx)) return std::move(*v);
   }
   VolumeBuilder b(spec, ctx);
-  f->adviseSequential();
   Progress progress = ctx.progress(bytes.size());
   pumpVoxels(*reader, b.writer(), need, file, gz ? "gzip data" : "data", &progress);
   return b.finish();

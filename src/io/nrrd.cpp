@@ -361,10 +361,13 @@ NrrdLayout layoutOf(const NrrdHeader& h, const std::string& file) {
         m[r * 3 + i] = r == w ? 1 : 0;
     }
     g.direction = m;
+    g.spacingField = "space directions";
   } else {
+    g.spacingField = "spacings";
     for (std::size_t i = 0; i < axes.size(); ++i) {
+      // NaN is NRRD's "spacing not known" (taken as 1); 0, Inf or a negative value is refused.
       const double s = h.spacings.empty() ? std::nan("") : h.spacings[axes[i]];
-      g.spacing[i] = std::isfinite(s) && s != 0 ? s : 1.0;
+      g.spacing[i] = std::isnan(s) ? 1.0 : s;
     }
   }
   if (h.spaceOrigin) {
@@ -430,14 +433,8 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   std::vector<DataPart> parts;
   if (h.detached) {
     for (const auto& name : h.dataFiles) {
-      const std::string p = ctx.resolve(name, "data file");
-      std::shared_ptr<MappedFile> df;
-      try {
-        df = MappedFile::open(p);
-      } catch (const Error& e) {
-        throwBadInput(ctx.path, "data file", "a readable detached data file", e.what());
-      }
-      parts.push_back({df, 0, p});
+      const auto df = ctx.openDetached(name, "data file");
+      parts.push_back({df, 0, df->name()});
     }
   } else {
     if (!h.blankLineFound) {
@@ -514,7 +511,6 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   Progress progress = ctx.progress(progressTotal);
   uint64_t progressBase = 0;
   for (const auto& part : parts) {
-    part.file->adviseSequential();
     const auto data = part.file->bytes().subspan(part.offset);
     switch (h.encoding) {
       case NrrdHeader::Encoding::Raw: {

@@ -5,23 +5,16 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "volcast/error.h"
 #include "volcast/io.h"
+#include "volcast/output_file.h"
 
 namespace volcast {
 
 namespace {
-
-struct FileCloser {
-  void operator()(std::FILE* f) const {
-    if (f) std::fclose(f);
-  }
-};
-using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
 const char* nrrdTypeName(VoxelType t) {
   switch (t) {
@@ -43,7 +36,7 @@ std::string num(double v) {
   return buf;
 }
 
-std::string header(const Volume& v, NrrdEncoding enc, const std::string& dataFile) {
+std::string headerText(const Volume& v, NrrdEncoding enc, const std::string& dataFile) {
   const Dims d = v.dims();
   std::string h = "NRRD0004\n# written by volcast\n";
   h += std::string("type: ") + nrrdTypeName(v.type()) + "\n";
@@ -68,25 +61,19 @@ std::string header(const Volume& v, NrrdEncoding enc, const std::string& dataFil
   return h + "\n";
 }
 
-void writeAll(std::FILE* f, const void* p, std::size_t n, const std::string& path) {
-  if (n > 0 && std::fwrite(p, 1, n, f) != n) {
-    throw Error(ErrorKind::Runtime, path + ": write failed (disk full?)");
-  }
-}
-
 // Voxels are little-endian in memory on every host volcast runs on (x86-64, aarch64).
-void writeVoxels(std::FILE* f, const Volume& v, NrrdEncoding enc, const std::string& path) {
+void writeVoxels(AtomicOutput& out, const Volume& v, NrrdEncoding enc) {
   const auto* data = reinterpret_cast<const unsigned char*>(v.data());
   const uint64_t total = v.byteSize();
   if (enc == NrrdEncoding::Raw) {
-    writeAll(f, data, std::size_t(total), path);
+    out.write(data, std::size_t(total));
     return;
   }
   z_stream z{};
   if (deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
-    throw Error(ErrorKind::Runtime, path + ": zlib could not start");
+    throw Error(ErrorKind::Runtime, out.path() + ": zlib could not start");
   }
-  std::vector<unsigned char> out(1 << 20);
+  std::vector<unsigned char> buf(1 << 20);
   uint64_t pos = 0;
   int flush = Z_NO_FLUSH;
   do {
@@ -96,14 +83,14 @@ void writeVoxels(std::FILE* f, const Volume& v, NrrdEncoding enc, const std::str
     pos += chunk;
     flush = pos == total ? Z_FINISH : Z_NO_FLUSH;
     do {
-      z.next_out = out.data();
-      z.avail_out = uInt(out.size());
+      z.next_out = buf.data();
+      z.avail_out = uInt(buf.size());
       if (deflate(&z, flush) == Z_STREAM_ERROR) {
         deflateEnd(&z);
-        throw Error(ErrorKind::Runtime, path + ": gzip compression failed");
+        throw Error(ErrorKind::Runtime, out.path() + ": gzip compression failed");
       }
       try {
-        writeAll(f, out.data(), out.size() - z.avail_out, path);
+        out.write(buf.data(), buf.size() - z.avail_out);
       } catch (...) {
         deflateEnd(&z);
         throw;
@@ -113,42 +100,36 @@ void writeVoxels(std::FILE* f, const Volume& v, NrrdEncoding enc, const std::str
   deflateEnd(&z);
 }
 
-FilePtr openForWriting(const std::string& path) {
-  FilePtr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw Error(ErrorKind::Runtime, path + ": cannot open for writing");
-  return f;
-}
-
-void closeChecked(FilePtr f, const std::string& path) {
-  if (std::fclose(f.release()) != 0) throw Error(ErrorKind::Runtime, path + ": write failed");
+// The detached data file a .nhdr header names: next to it, named after it.
+std::string detachedName(const std::string& path, NrrdEncoding enc) {
+  return std::filesystem::path(path).stem().string() +
+         (enc == NrrdEncoding::Gzip ? ".raw.gz" : ".raw");
 }
 
 }  // namespace
 
+std::vector<std::string> nrrdOutputFiles(const std::string& path, NrrdEncoding enc) {
+  if (outputExtension(path) != ".nhdr") return {path};
+  return {path, (std::filesystem::path(path).parent_path() / detachedName(path, enc)).string()};
+}
+
 void writeNrrd(const std::string& path, const Volume& v, NrrdEncoding enc) {
   if (v.empty()) throw Error(ErrorKind::Usage, path + ": cannot write an empty volume");
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  if (ext == ".nhdr") {
-    // Detached: the data goes next to the header, named after it.
-    const std::filesystem::path p(path);
-    const std::string dataName =
-        p.stem().string() + (enc == NrrdEncoding::Gzip ? ".raw.gz" : ".raw");
-    const std::string dataPath = (p.parent_path() / dataName).string();
-    FilePtr data = openForWriting(dataPath);
-    writeVoxels(data.get(), v, enc, dataPath);
-    closeChecked(std::move(data), dataPath);
-    FilePtr h = openForWriting(path);
-    const std::string text = header(v, enc, dataName);
-    writeAll(h.get(), text.data(), text.size(), path);
-    closeChecked(std::move(h), path);
+  const std::vector<std::string> files = nrrdOutputFiles(path, enc);
+  AtomicOutput header(files[0], "output");
+  if (files.size() == 1) {
+    const std::string text = headerText(v, enc, "");
+    header.write(text.data(), text.size());
+    writeVoxels(header, v, enc);
+    header.commit();
     return;
   }
-  FilePtr f = openForWriting(path);
-  const std::string text = header(v, enc, "");
-  writeAll(f.get(), text.data(), text.size(), path);
-  writeVoxels(f.get(), v, enc, path);
-  closeChecked(std::move(f), path);
+  AtomicOutput data(files[1], "output data file");
+  writeVoxels(data, v, enc);
+  const std::string text = headerText(v, enc, detachedName(path, enc));
+  header.write(text.data(), text.size());
+  data.commit();
+  header.commit();
 }
 
 }  // namespace volcast

@@ -1,5 +1,6 @@
 #include "io/placement.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "volcast/error.h"
@@ -28,20 +29,26 @@ std::array<double, 3> flipXY(const std::array<double, 3>& p) noexcept {
   return {-p[0], -p[1], p[2]};
 }
 
+void checkSpacing(const std::string& file, const std::string& field,
+                  const std::array<double, 3>& s, const Dims& dims) {
+  const int64_t n[3] = {dims.x, dims.y, dims.z};
+  for (int a = 0; a < 3; ++a) {
+    // Written so that NaN fails too.
+    if (!(s[a] >= kMinSpacing && s[a] * double(std::max<int64_t>(n[a], 1)) <= kMaxExtent)) {
+      throwBadInput(file, field,
+                    "finite positive spacing (at least 1e-30, each axis' size x spacing at most "
+                    "1e18)",
+                    vec3(s[0], s[1], s[2]));
+    }
+  }
+}
+
 Placement placeAxisAligned(const FileGeometry& g, const std::string& file,
                            const std::string& directionField) {
   Mat3 d = g.direction;
-  std::array<double, 3> spacing = g.spacing;
+  const std::array<double, 3>& spacing = g.spacing;
+  checkSpacing(file, g.spacingField, spacing, g.dims);
   for (int a = 0; a < 3; ++a) {
-    if (!std::isfinite(spacing[a]) || spacing[a] == 0) {
-      throwBadInput(file, "spacing", "finite non-zero values",
-                    vec3(spacing[0], spacing[1], spacing[2]));
-    }
-    if (spacing[a] < 0) {  // a negative step is a reversed axis
-      spacing[a] = -spacing[a];
-      for (int r = 0; r < 3; ++r)
-        d[r * 3 + a] = -d[r * 3 + a];
-    }
     double n2 = 0;
     for (int r = 0; r < 3; ++r) {
       if (!std::isfinite(d[r * 3 + a])) n2 = std::nan("");
@@ -56,8 +63,8 @@ Placement placeAxisAligned(const FileGeometry& g, const std::string& file,
       d[r * 3 + a] /= n;
   }
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(g.origin[i])) {
-      throwBadInput(file, "origin", "finite coordinates",
+    if (!(std::fabs(g.origin[i]) <= kMaxExtent)) {
+      throwBadInput(file, "origin", "finite coordinates of magnitude at most 1e18",
                     vec3(g.origin[0], g.origin[1], g.origin[2]));
     }
   }

@@ -17,7 +17,16 @@ struct FileGeometry {
   std::array<double, 3> spacing{1, 1, 1};  // world length of one step along each file axis
   std::array<double, 3> origin{0, 0, 0};   // world position (LPS) of file voxel (0,0,0)
   Mat3 direction = kIdentity3;             // unit columns, LPS
+  std::string spacingField = "spacing";    // the header field spacing came from (messages)
 };
+
+// Spacing within what the renderer's float geometry can hold: each value finite, at least
+// kMinSpacing, and each axis' extent (size x spacing) at most kMaxExtent, so that distances and
+// their squares stay finite in float. Zero, negative, NaN, Inf or 1e39 is BadInput naming the
+// file and field. The one check of spacing for every reader (placeAxisAligned calls it).
+constexpr double kMinSpacing = 1e-30, kMaxExtent = 1e18;
+void checkSpacing(const std::string& file, const std::string& field,
+                  const std::array<double, 3>& spacing, const Dims& dims);
 
 // File axis a goes to output axis outAxis[a], reversed when flip[a].
 struct AxisMap {
@@ -35,7 +44,7 @@ struct Placement {
   std::array<float, 9> direction{1, 0, 0, 0, 1, 0, 0, 0, 1};
 };
 
-// Validates (finite, non-degenerate, positive spacing; negative spacing flips its axis) and
+// Validates (checkSpacing, finite non-degenerate directions, an origin float can hold) and
 // picks the permutation and flips nearest to the world axes. field names the header field for
 // messages about the directions.
 Placement placeAxisAligned(const FileGeometry& g, const std::string& file,

@@ -3,22 +3,15 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <vector>
 
 #include "volcast/error.h"
 #include "volcast/io.h"
+#include "volcast/output_file.h"
 
 namespace volcast {
 
 namespace {
-struct FileCloser {
-  void operator()(FILE* f) const {
-    if (f) std::fclose(f);
-  }
-};
-using FilePtr = std::unique_ptr<FILE, FileCloser>;
-
 [[noreturn]] void pngError(png_structp png, png_const_charp msg) {
   auto* what = static_cast<std::string*>(png_get_error_ptr(png));
   *what = msg;
@@ -34,8 +27,7 @@ void writePng(const std::string& path, const Image& image, int bitDepth) {
   if (image.width() < 1 || image.height() < 1) {
     throw Error(ErrorKind::Usage, path + ": cannot write an empty image");
   }
-  FilePtr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw Error(ErrorKind::Runtime, path + ": cannot open for writing");
+  AtomicOutput out(path);
   std::string err;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, pngError, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -70,7 +62,7 @@ void writePng(const std::string& path, const Image& image, int bitDepth) {
     png_destroy_write_struct(&png, &info);
     throw Error(ErrorKind::Runtime, path + ": PNG write failed: " + err);
   }
-  png_init_io(png, f.get());
+  png_init_io(png, out.stream());
   png_set_IHDR(png, info, png_uint_32(w), png_uint_32(h), bitDepth, PNG_COLOR_TYPE_RGBA,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   if (bitDepth == 8)
@@ -82,7 +74,7 @@ void writePng(const std::string& path, const Image& image, int bitDepth) {
     png_write_row(png, &rows[y * rowBytes]);
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(f.get()) != 0) throw Error(ErrorKind::Runtime, path + ": write failed");
+  out.commit();
 }
 
 Image readPng(const std::string& path) {

@@ -5,7 +5,6 @@
 #include <array>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <vector>
 
@@ -14,7 +13,9 @@
 #include "io/text_fields.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
+#include "volcast/input_file.h"
 #include "volcast/io.h"
+#include "volcast/json_limits.h"
 
 namespace volcast {
 
@@ -22,12 +23,15 @@ namespace io {
 
 namespace {
 
+constexpr uint64_t kMaxSidecarBytes = uint64_t(1) << 20;  // a few lines of JSON
+
 struct RawDescription {
   Dims dims;
   StoredType type = StoredType::U8;
   std::array<double, 3> spacing{1, 1, 1}, origin{0, 0, 0};
   Endian endian = Endian::Little;
   uint64_t headerBytes = 0;
+  std::string spacingField = "spacing";
 };
 
 std::optional<StoredType> rawTypeName(std::string_view s) {
@@ -59,6 +63,7 @@ Volume readRawDescription(const std::shared_ptr<MappedFile>& f, const RawDescrip
   VolumeSpec spec;
   spec.geometry.dims = d.dims;
   spec.geometry.spacing = d.spacing;
+  spec.geometry.spacingField = d.spacingField;
   spec.geometry.origin = d.origin;
   spec.stored = d.type;
   spec.endian = d.endian;
@@ -74,10 +79,11 @@ Volume readRawDescription(const std::shared_ptr<MappedFile>& f, const RawDescrip
 }
 
 RawDescription fromSidecar(const std::string& sidecar, const std::string& rawPath) {
-  std::ifstream in(sidecar);
+  const std::string text = readInputFile(sidecar, kMaxSidecarBytes, "sidecar");
+  checkJsonNesting(text, sidecar);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throwBadInput(sidecar, "JSON", "a raw-volume description", e.what());
   }
@@ -96,6 +102,7 @@ RawDescription fromSidecar(const std::string& sidecar, const std::string& rawPat
       const auto s = j["spacing"].get<std::vector<double>>();
       if (s.size() != 3) throwBadInput(sidecar, "spacing", "3 numbers", std::to_string(s.size()));
       d.spacing = {s[0], s[1], s[2]};
+      d.spacingField = sidecar + " spacing";
     }
     if (j.contains("origin")) {
       const auto o = j["origin"].get<std::vector<double>>();
@@ -126,6 +133,7 @@ Volume readRawWith(const std::shared_ptr<MappedFile>& f, const RawParams& p,
   d.spacing = {p.spacing[0], p.spacing[1], p.spacing[2]};
   d.endian = p.endian;
   d.headerBytes = p.headerBytes;
+  d.spacingField = "--spacing";
   return readRawDescription(f, d, ctx, "--dims");
 }
 
@@ -133,7 +141,7 @@ Volume readRawDescribed(const std::string& path, const LoadContext& ctx) {
   const std::string sidecar = path + ".json";
   if (std::filesystem::exists(sidecar)) {
     const RawDescription d = fromSidecar(sidecar, path);
-    return readRawDescription(MappedFile::open(path), d, ctx, sidecar + " dims");
+    return readRawDescription(ctx.open(path, "file"), d, ctx, sidecar + " dims");
   }
   // name_64x64x32_uint8.raw: dims and type in the name (kan_inr, Open SciVis naming).
   const std::string name = std::filesystem::path(path).filename().string();
@@ -164,7 +172,7 @@ Volume readRawDescribed(const std::string& path, const LoadContext& ctx) {
     ctx.note("raw dims " + std::to_string(d.dims.x) + "x" + std::to_string(d.dims.y) + "x" +
              std::to_string(d.dims.z) + " and type " + std::string(storedName(*type)) +
              " taken from the file name (spacing 1,1,1)");
-    return readRawDescription(MappedFile::open(path), d, ctx, "file name dims");
+    return readRawDescription(ctx.open(path, "file"), d, ctx, "file name dims");
   }
   throw Error(ErrorKind::Usage,
               path + ": raw volumes need --dims X,Y,Z and --type u8|u16|i16|f32, a sidecar " +

@@ -126,6 +126,7 @@ Volume readSlc(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   VolumeSpec spec;
   spec.geometry.dims = {dims[0], dims[1], dims[2]};
   spec.geometry.spacing = spacing;
+  spec.geometry.spacingField = "voxel size";
   spec.dimsField = "dimensions";
   // RLE: every 2 bytes give at most 127 voxels.
   spec.maxDecodedBytes = (long double)f->size() * (compression ? 64 : 1);

@@ -70,7 +70,7 @@ Volume VolumeBuilder::finish() {
 
 std::optional<Volume> tryWrapMapped(const VolumeSpec& spec, const std::shared_ptr<MappedFile>& f,
                                     uint64_t offset, const LoadContext& ctx) {
-  std::byte* base = f->mutableMappedData();
+  std::byte* base = f->wrappableData();
   if (!base || !spec.scaling.identity() || spec.forceFloat) return std::nullopt;
   const TypeChoice t = chooseVoxelType(spec.stored, spec.scaling, spec.storedRange);
   if (storedFromVoxel(t.type) != spec.stored) return std::nullopt;

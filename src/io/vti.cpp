@@ -11,7 +11,7 @@
 #include "io/streams.h"
 #include "io/text_fields.h"
 #include "io/volume_builder.h"
-#include "io/xml_lite.h"
+#include "io/xml_document.h"
 #include "volcast/error.h"
 
 namespace volcast::io {
@@ -212,6 +212,7 @@ Volume readVti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   VolumeSpec spec;
   spec.geometry.dims = {dims[0], dims[1], dims[2]};
   spec.geometry.spacing = spacing;
+  spec.geometry.spacingField = "Spacing";
   spec.geometry.direction = dir;
   // World position of the extent's first point: origin + direction * (extent min * spacing).
   for (int r = 0; r < 3; ++r) {

@@ -168,6 +168,7 @@ Volume readVtkLegacy(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
           VolumeSpec spec;
           spec.geometry.dims = {(*dims)[0], (*dims)[1], (*dims)[2]};
           spec.geometry.spacing = spacing;
+          spec.geometry.spacingField = "SPACING";
           spec.geometry.origin = origin;
           spec.stored = *type;
           spec.endian = Endian::Big;

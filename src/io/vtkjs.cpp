@@ -9,6 +9,7 @@
 #include "io/text_fields.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
+#include "volcast/json_limits.h"
 
 namespace volcast::io {
 
@@ -50,6 +51,7 @@ std::array<double, N> numbers(const nlohmann::json& j, const char* key, const st
 Volume readVtkJs(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const std::string& file = ctx.path;
   const auto bytes = f->bytes();
+  checkJsonNesting({reinterpret_cast<const char*>(bytes.data()), bytes.size()}, file);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(reinterpret_cast<const char*>(bytes.data()),
@@ -132,10 +134,11 @@ Volume readVtkJs(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
       path = plain;
       gz = false;
     }
-    const auto df = MappedFile::open(path);
+    const auto df = ctx.open(path, "ref.id");
     VolumeSpec spec;
     spec.geometry.dims = {dims[0], dims[1], dims[2]};
     spec.geometry.spacing = spacing;
+    spec.geometry.spacingField = "spacing";
     for (int i = 0; i < 9; ++i)
       spec.geometry.direction[i] = dir[i];
     for (int r = 0; r < 3; ++r) {
@@ -157,7 +160,6 @@ Volume readVtkJs(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     }
     VolumeBuilder b(spec, ctx);
     Progress progress = ctx.progress(df->size());
-    df->adviseSequential();
     if (gz) {
       InflateReader r(df->bytes(), path, "gzip data");
       pumpVoxels(r, b.writer(), b.storedBytes(), path, "gzip data", &progress);

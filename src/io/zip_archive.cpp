@@ -1,106 +1,97 @@
 #include "io/zip_archive.h"
 
-#include <algorithm>
-#include <cstring>
+#include <zip.h>
 
-#include "io/streams.h"
 #include "volcast/error.h"
 
 namespace volcast::io {
 
 namespace {
-uint32_t le32(const std::byte* p) {
-  return uint32_t(p[0]) | (uint32_t(p[1]) << 8) | (uint32_t(p[2]) << 16) | (uint32_t(p[3]) << 24);
+
+std::string zipError(zip_error_t* e) {
+  const std::string s = zip_error_strerror(e);
+  zip_error_fini(e);
+  return s;
 }
-uint16_t le16(const std::byte* p) {
-  return uint16_t(uint32_t(p[0]) | (uint32_t(p[1]) << 8));
-}
+
+struct FileCloser {
+  void operator()(zip_file_t* f) const {
+    if (f) zip_fclose(f);
+  }
+};
+
 }  // namespace
 
-ZipArchive::ZipArchive(std::span<const std::byte> b, std::string name)
-    : bytes_(b), name_(std::move(name)) {
-  // End of central directory: 22 bytes + a comment of up to 65535 bytes at the end.
-  if (b.size() < 22)
-    throwBadInput(name_, "zip", "an end-of-central-directory record", "a short file");
-  std::size_t eocd = std::string::npos;
-  const std::size_t lowest = b.size() > 22 + 65535 ? b.size() - 22 - 65535 : 0;
-  for (std::size_t i = b.size() - 22 + 1; i-- > lowest;) {
-    if (le32(b.data() + i) == 0x06054b50) {
-      eocd = i;
-      break;
-    }
+ZipArchive::ZipArchive(std::span<const std::byte> bytes, std::string name)
+    : name_(std::move(name)) {
+  zip_error_t err;
+  zip_error_init(&err);
+  zip_source_t* src = zip_source_buffer_create(bytes.data(), bytes.size(), 0, &err);
+  if (!src) throwBadInput(name_, "zip", "a readable zip archive", zipError(&err));
+  archive_ = zip_open_from_source(src, ZIP_RDONLY | ZIP_CHECKCONS, &err);
+  if (!archive_) {
+    zip_source_free(src);
+    throwBadInput(name_, "zip", "a readable zip archive", zipError(&err));
   }
-  if (eocd == std::string::npos) {
-    throwBadInput(name_, "zip", "an end-of-central-directory record", "none (truncated?)");
-  }
-  const uint16_t entries = le16(b.data() + eocd + 10);
-  const uint32_t cdSize = le32(b.data() + eocd + 12);
-  const uint32_t cdOffset = le32(b.data() + eocd + 16);
-  if (entries == 0xffff || cdOffset == 0xffffffffu) {
-    throwBadInput(name_, "zip", "a classic zip (not zip64)", "a zip64 archive");
-  }
-  if (uint64_t(cdOffset) + cdSize > eocd) {
-    throwBadInput(name_, "zip central directory", "inside the archive",
-                  "offset " + std::to_string(cdOffset) + " + " + std::to_string(cdSize));
-  }
-  std::size_t p = cdOffset;
-  for (uint16_t e = 0; e < entries; ++e) {
-    if (p + 46 > eocd || le32(b.data() + p) != 0x02014b50) {
-      throwBadInput(name_, "zip central directory", std::to_string(entries) + " entries",
-                    "a broken entry " + std::to_string(e));
+  zip_error_fini(&err);
+  const zip_int64_t n = zip_get_num_entries(archive_, 0);
+  for (zip_int64_t i = 0; i < n; ++i) {
+    zip_stat_t st;
+    zip_stat_init(&st);
+    if (zip_stat_index(archive_, zip_uint64_t(i), 0, &st) != 0) {
+      throwBadInput(name_, "zip entry " + std::to_string(i), "a readable entry",
+                    zip_strerror(archive_));
     }
     ZipMember m;
-    const uint16_t flags = le16(b.data() + p + 8);
-    m.method = le16(b.data() + p + 10);
-    m.compressedSize = le32(b.data() + p + 20);
-    m.size = le32(b.data() + p + 24);
-    const uint16_t nameLen = le16(b.data() + p + 28);
-    const uint16_t extraLen = le16(b.data() + p + 30);
-    const uint16_t commentLen = le16(b.data() + p + 32);
-    m.localHeaderOffset = le32(b.data() + p + 42);
-    if (p + 46 + nameLen > eocd)
-      throwBadInput(name_, "zip entry name", "inside the directory", "past it");
-    m.name.assign(reinterpret_cast<const char*>(b.data() + p + 46), nameLen);
-    if (flags & 1)
+    m.name = st.valid & ZIP_STAT_NAME ? st.name : "";
+    m.method = st.valid & ZIP_STAT_COMP_METHOD ? uint16_t(st.comp_method) : 0;
+    m.size = st.valid & ZIP_STAT_SIZE ? st.size : 0;
+    m.compressedSize = st.valid & ZIP_STAT_COMP_SIZE ? st.comp_size : 0;
+    m.index = zip_uint64_t(i);
+    if ((st.valid & ZIP_STAT_ENCRYPTION_METHOD) && st.encryption_method != ZIP_EM_NONE) {
       throwBadInput(name_, "zip entry " + m.name, "an unencrypted member", "encryption");
-    if (m.compressedSize == 0xffffffffu || m.size == 0xffffffffu) {
-      throwBadInput(name_, "zip entry " + m.name, "a classic zip member", "zip64 sizes");
     }
     members_.push_back(std::move(m));
-    p += 46 + std::size_t(nameLen) + extraLen + commentLen;
   }
+}
+
+ZipArchive::~ZipArchive() {
+  if (archive_) zip_discard(archive_);
+}
+
+std::string ZipArchive::read(const ZipMember& m, uint64_t n, bool whole) const {
+  const std::string field = "zip member " + m.name;
+  std::unique_ptr<zip_file_t, FileCloser> f(zip_fopen_index(archive_, m.index, 0));
+  if (!f) throwBadInput(name_, field, "a readable member", zip_strerror(archive_));
+  std::string out(std::size_t(n), '\0');
+  uint64_t got = 0;
+  while (got < n) {
+    const zip_int64_t r = zip_fread(f.get(), out.data() + got, n - got);
+    if (r < 0) throwBadInput(name_, field, "an intact member", zip_file_strerror(f.get()));
+    if (r == 0) break;
+    got += uint64_t(r);
+  }
+  if (whole) {
+    char extra;  // more than declared: a lying size
+    if (got != n || zip_fread(f.get(), &extra, 1) != 0) {
+      throwBadInput(name_, field, std::to_string(m.size) + " bytes (its declared size)",
+                    got != n ? std::to_string(got) : "more");
+    }
+  }
+  out.resize(std::size_t(got));
+  return out;
 }
 
 std::string ZipArchive::extract(const ZipMember& m, uint64_t maxBytes) const {
-  const std::string field = "zip member " + m.name;
-  const std::size_t lh = std::size_t(m.localHeaderOffset);
-  if (lh + 30 > bytes_.size() || le32(bytes_.data() + lh) != 0x04034b50) {
-    throwBadInput(name_, field, "a local header", "a broken offset");
-  }
-  const std::size_t data = lh + 30 + le16(bytes_.data() + lh + 26) + le16(bytes_.data() + lh + 28);
-  if (data > bytes_.size() || m.compressedSize > bytes_.size() - data) {
-    throwBadInput(name_, field, std::to_string(m.compressedSize) + " bytes of data",
-                  "the archive ending early");
-  }
   if (m.size > maxBytes) {
-    throwBadInput(name_, field, "at most " + std::to_string(maxBytes) + " bytes",
-                  std::to_string(m.size));
+    throwBadInput(name_, "zip member " + m.name, "at most " + std::to_string(maxBytes) + " bytes",
+                  std::to_string(m.size) + " (declared, not expanded)");
   }
-  const auto in = bytes_.subspan(data, std::size_t(m.compressedSize));
-  if (m.method == 0) {
-    if (m.size != m.compressedSize)
-      throwBadInput(name_, field, "equal sizes (stored)", "different");
-    return std::string(reinterpret_cast<const char*>(in.data()), in.size());
-  }
-  if (m.method != 8) {
-    throwBadInput(name_, field, "stored or deflate compression",
-                  "method " + std::to_string(m.method));
-  }
-  std::string out = inflateAll(in, std::min<uint64_t>(maxBytes, m.size), name_, field, true);
-  if (out.size() != m.size) {
-    throwBadInput(name_, field, std::to_string(m.size) + " bytes", std::to_string(out.size()));
-  }
-  return out;
+  return read(m, m.size, true);
+}
+
+std::string ZipArchive::extractPrefix(const ZipMember& m, uint64_t n) const {
+  return read(m, std::min(n, m.size), false);
 }
 
 }  // namespace volcast::io

@@ -2,15 +2,19 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "volcast/error.h"
+#include "volcast/input_file.h"
+#include "volcast/json_limits.h"
+#include "volcast/output_file.h"
 
 namespace volcast {
 
 namespace {
+constexpr uint64_t kMaxTfFileBytes = uint64_t(16) << 20;  // a TF is a few hundred bytes
+
 std::string num(double v) {
   std::ostringstream s;
   s << v;
@@ -39,8 +43,9 @@ void validatePoints(const std::vector<ControlPoint>& pts,
   if (window) {
     const auto [lo, hi] = *window;
     if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) {
-      throwBadInput(source, "window", "[lo, hi] finite with hi > lo",
-                    "[" + num(lo) + ", " + num(hi) + "]");
+      std::string found = "[";  // appended, not "[" + ...: GCC 12's -Wrestrict false positive
+      found += num(lo) + ", " + num(hi) + "]";
+      throwBadInput(source, "window", "[lo, hi] finite with hi > lo", found);
     }
   }
 }
@@ -75,6 +80,7 @@ ControlPoint TransferFunction::evaluate(float x) const {
 }
 
 TransferFunction TransferFunction::fromJson(const std::string& text, const std::string& source) {
+  checkJsonNesting(text, source);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -117,11 +123,7 @@ TransferFunction TransferFunction::fromJson(const std::string& text, const std::
 }
 
 TransferFunction TransferFunction::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throwBadInput(path, "file", "a readable transfer-function JSON file", "cannot open");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return fromJson(ss.str(), path);
+  return fromJson(readInputFile(path, kMaxTfFileBytes, "--tf file"), path);
 }
 
 std::string TransferFunction::toJson() const {
@@ -135,10 +137,7 @@ std::string TransferFunction::toJson() const {
 }
 
 void TransferFunction::save(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw Error(ErrorKind::Runtime, path + ": cannot open for writing");
-  out << toJson() << "\n";
-  if (!out) throw Error(ErrorKind::Runtime, path + ": write failed");
+  writeFileAtomically(path, toJson() + "\n", "TF file");
 }
 
 TransferFunction TransferFunction::fromSpec(const std::string& spec) {
@@ -146,7 +145,11 @@ TransferFunction TransferFunction::fromSpec(const std::string& spec) {
     if (n == spec) return preset(spec);
   }
   const bool looksLikeJson = spec.size() > 5 && spec.substr(spec.size() - 5) == ".json";
-  if (looksLikeJson || std::filesystem::is_regular_file(spec)) return load(spec);
+  std::error_code ec;  // anything at that path (a folder, a device, a link loop) is a file to
+                       // load, refused there with what it is
+  if (looksLikeJson || std::filesystem::exists(std::filesystem::symlink_status(spec, ec))) {
+    return load(spec);
+  }
   std::string names;
   for (const std::string& n : presetNames())
     names += (names.empty() ? "" : ", ") + n;

@@ -7,6 +7,7 @@
 
 #include "server/protocol.h"
 #include "volcast/error.h"
+#include "volcast/json_limits.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast::web {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "volcast/error.h"
+#include "volcast/json_limits.h"
 
 namespace volcast::web {
 
@@ -107,31 +108,6 @@ void parseRender(const json& r, StateUpdate& u) {
 }
 
 }  // namespace
-
-int jsonNestingDepth(std::string_view text) {
-  int depth = 0, deepest = 0;
-  bool inString = false, escaped = false;
-  for (char ch : text) {
-    if (inString) {
-      if (escaped) {
-        escaped = false;
-      } else if (ch == '\\') {
-        escaped = true;
-      } else if (ch == '"') {
-        inString = false;
-      }
-      continue;
-    }
-    if (ch == '"') {
-      inString = true;
-    } else if (ch == '[' || ch == '{') {
-      deepest = std::max(deepest, ++depth);
-    } else if (ch == ']' || ch == '}') {
-      --depth;
-    }
-  }
-  return deepest;
-}
 
 ClientMessage parseClientMessage(std::string_view text, const Limits& limits) {
   if (text.size() > limits.maxMessageBytes) {

@@ -34,9 +34,6 @@ struct ClientMessage {
 // names the field, the expected and the found value; nothing is half-applied.
 ClientMessage parseClientMessage(std::string_view text, const Limits& limits);
 
-// Depth of [ and { nesting outside strings (checked before a parser sees the text).
-int jsonNestingDepth(std::string_view text);
-
 struct HelloInfo {
   const Volume* volume = nullptr;
   std::string volumeName;

@@ -23,6 +23,7 @@
 #include "io/volume_builder.h"
 #include "io/zip_archive.h"
 #include "volcast/error.h"
+#include "volcast/input_file.h"
 
 namespace volcast::io {
 
@@ -52,21 +53,37 @@ struct SliceInfo {
   double along = 0;  // position along the slice normal
 };
 
+// A zip member is expanded only as far as needed: its first 132 bytes must hold the DICOM
+// preamble's "DICM", its header must lie in the first kZipHeaderBytes, and a whole member is
+// expanded (one at a time) only when its declared size fits the slice it must hold. A zip bomb
+// is refused after a few bytes, not after expanding it.
+constexpr uint64_t kZipHeaderBytes = uint64_t(8) << 20;
+constexpr uint64_t kZipHeaderSlack = uint64_t(16) << 20;  // a member beyond its pixels
+
 class SeriesSource {
  public:
   explicit SeriesSource(const ZipArchive* zip) : zip_(zip) {}
-  // Opens the bytes of a slice for GDCM: a file name, or an in-memory stream.
+  // Opens the bytes of a slice for GDCM: a file name, or an in-memory stream of the member's
+  // first headerBytes (0: all of it, at most maxBytes).
   template <class R>
-  bool open(R& reader, const SliceSource& s, std::string& memory,
-            std::unique_ptr<std::istringstream>& stream) const {
+  void open(R& reader, const SliceSource& s, std::string& memory,
+            std::unique_ptr<std::istringstream>& stream, uint64_t headerBytes,
+            uint64_t maxBytes = 0) const {
     if (s.zipMember < 0) {
+      requireInputFile(s.path);  // a regular file, recorded as an input
       reader.SetFileName(s.path.c_str());
-      return true;
+      return;
     }
-    memory = zip_->extract(zip_->members()[std::size_t(s.zipMember)], uint64_t(1) << 31);
+    const ZipMember& m = zip_->members()[std::size_t(s.zipMember)];
+    memory = headerBytes > 0 ? zip_->extractPrefix(m, headerBytes) : zip_->extract(m, maxBytes);
     stream = std::make_unique<std::istringstream>(memory);
     reader.SetStream(*stream);
-    return true;
+  }
+  // Whether a member starts like a DICOM file (its preamble and "DICM"), from 132 bytes.
+  bool looksLikeDicom(const SliceSource& s) const {
+    if (s.zipMember < 0) return true;
+    const std::string head = zip_->extractPrefix(zip_->members()[std::size_t(s.zipMember)], 132);
+    return head.size() == 132 && head.compare(128, 4, "DICM") == 0;
   }
 
  private:
@@ -75,10 +92,11 @@ class SeriesSource {
 
 std::optional<SliceInfo> readSliceHeader(const SliceSource& src, const SeriesSource& series,
                                          uint64_t fileBytes) {
+  if (!series.looksLikeDicom(src)) return std::nullopt;
   gdcm::Reader reader;
   std::string memory;
   std::unique_ptr<std::istringstream> stream;
-  series.open(reader, src, memory, stream);
+  series.open(reader, src, memory, stream, kZipHeaderBytes);
   std::set<gdcm::Tag> skip;
   if (!reader.ReadUpToTag(gdcm::Tag(0x7fe0, 0x0010), skip)) return std::nullopt;
   const gdcm::File& file = reader.GetFile();
@@ -86,7 +104,7 @@ std::optional<SliceInfo> readSliceHeader(const SliceSource& src, const SeriesSou
   if (!ds.FindDataElement(gdcm::Tag(0x0028, 0x0010))) return std::nullopt;  // no image
   SliceInfo s;
   s.source = src;
-  s.fileBytes = memory.empty() ? fileBytes : memory.size();
+  s.fileBytes = fileBytes;
   const std::vector<unsigned> dims = gdcm::ImageHelper::GetDimensionsValue(file);
   if (dims.size() < 2) return std::nullopt;
   s.cols = dims[0];
@@ -277,6 +295,7 @@ Volume readSeries(std::vector<SliceInfo> slices, const SeriesSource& source,
   const int64_t nz = multiFrame ? int64_t(ref.frames) : int64_t(slices.size());
   g.dims = {int64_t(ref.cols), int64_t(ref.rows), nz};
   g.spacing = {ref.spacing[0], ref.spacing[1], dz};
+  g.spacingField = "PixelSpacing / ImagePositionPatient steps";
   g.origin = slices[0].position;
   for (int r = 0; r < 3; ++r) {
     g.direction[r * 3 + 0] = row[r];
@@ -303,7 +322,7 @@ Volume readSeries(std::vector<SliceInfo> slices, const SeriesSource& source,
     gdcm::ImageReader reader;
     std::string memory;
     std::unique_ptr<std::istringstream> stream;
-    source.open(reader, s.source, memory, stream);
+    source.open(reader, s.source, memory, stream, 0, sliceBytes + kZipHeaderSlack);
     if (!reader.Read()) {
       throwBadInput(s.source.label, "DICOM file", "a readable image", "GDCM could not read it");
     }
@@ -390,7 +409,7 @@ Volume readDicom(const std::string& path, const LoadContext& ctx) {
     if (zips.size() == 1) {
       LoadContext zipCtx(ctx.options, zips[0].string());
       zipCtx.maxBytes = ctx.maxBytes;
-      return readDicomZip(MappedFile::open(zips[0].string()), zipCtx);
+      return readDicomZip(zipCtx.open(zips[0].string(), "file"), zipCtx);
     }
   }
   if (slices.empty()) {

@@ -12,6 +12,7 @@
 
 #include "volcast/error.h"
 #include "volcast/io.h"
+#include "volcast/output_file.h"
 
 namespace volcast {
 
@@ -45,9 +46,15 @@ void writeExr(const std::string& path, const Image& image, bool useHalf) {
     const char* names[4] = {"R", "G", "B", "A"};
     for (int c = 0; c < 4; ++c)
       fb.insert(names[c], Imf::Slice(type, base + std::size_t(c) * elem, xs, ys));
-    Imf::OutputFile out(path.c_str(), header);
-    out.setFrameBuffer(fb);
-    out.writePixels(h);
+    AtomicOutput file(path);
+    {
+      Imf::OutputFile out(file.tempPath().c_str(), header);
+      out.setFrameBuffer(fb);
+      out.writePixels(h);
+    }  // closed: the file is complete
+    file.commit();
+  } catch (const Error&) {
+    throw;
   } catch (const std::exception& e) {
     throw Error(ErrorKind::Runtime, path + ": OpenEXR write failed: " + e.what());
   }

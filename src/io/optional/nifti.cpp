@@ -222,6 +222,7 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
                       "axis " + std::to_string(a) + " of length " + std::to_string(len));
       }
       g.spacing[a] = len;
+      g.spacingField = nim->sform_code > 0 ? "srow" : "quatern/pixdim";
       for (int r = 0; r < 3; ++r)
         ras[r * 3 + a] /= len;
     }
@@ -229,9 +230,9 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     g.origin = flipXY(origin);
   } else {
     for (int a = 0; a < 3; ++a) {
-      const double p = nim->pixdim[a + 1];
-      g.spacing[a] = std::isfinite(p) && p > 0 ? p : 1.0;
+      g.spacing[a] = nim->pixdim[a + 1];  // checked with the other readers' spacing
     }
+    g.spacingField = "pixdim";
     ctx.note("no qform or sform (Analyze-style): axes taken as they are, spacing from pixdim");
   }
   if (std::isfinite(nim->scl_slope) && nim->scl_slope != 0 && std::isfinite(nim->scl_inter)) {
@@ -256,7 +257,7 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     }
     if (chosen.empty())
       throwBadInput(file, "image file", "a " + img + ".img next to the header", "none");
-    dataFile = MappedFile::open(chosen);
+    dataFile = ctx.open(chosen, "image file");
     const auto db = dataFile->bytes();
     dataGz = db.size() >= 2 && db[0] == std::byte{0x1f} && db[1] == std::byte{0x8b};
   } else if (c2.voxOffset < (c2.version == 1 ? 348 : 540)) {
@@ -292,7 +293,6 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     }
   }
   VolumeBuilder b(spec, ctx);
-  dataFile->adviseSequential();
   dataReader->skip(skip, dataFile->name(), "vox_offset");
   Progress progress = ctx.progress(db.size());
   pumpVoxels(*dataReader, b.writer(), need, dataFile->name(), dataGz ? "gzip data" : "data",

@@ -15,6 +15,7 @@
 #include "io/text_fields.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
+#include "volcast/input_file.h"
 
 namespace volcast::io {
 
@@ -88,7 +89,9 @@ Volume readTiff(const std::string& path, const LoadContext& ctx) {
     TIFFSetWarningHandler(ignoreWarning);
   });
   tiffMessage.clear();
-  std::unique_ptr<TIFF, TiffCloser> t(TIFFOpen(path.c_str(), "r"));
+  requireInputFile(path);
+  // "m": read, not memory-mapped (a file truncated meanwhile is an error, not a SIGBUS).
+  std::unique_ptr<TIFF, TiffCloser> t(TIFFOpen(path.c_str(), "rm"));
   if (!t)
     throwBadInput(path, "TIFF header", "a readable TIFF file",
                   tiffMessage.empty() ? "libtiff refused it" : tiffMessage);
@@ -137,6 +140,7 @@ Volume readTiff(const std::string& path, const LoadContext& ctx) {
   if (TIFFGetField(t.get(), TIFFTAG_IMAGEDESCRIPTION, &description) && description)
     desc = description;
   const bool imagej = desc.find("ImageJ=") != std::string::npos;
+  spec.geometry.spacingField = "XResolution/YResolution (spacing=)";
   if (haveRes && (imagej || unit != RESUNIT_NONE)) {
     spec.geometry.spacing[0] = imagej ? 1.0 / xres : resolutionToMm(xres, unit);
     spec.geometry.spacing[1] = imagej ? 1.0 / yres : resolutionToMm(yres, unit);

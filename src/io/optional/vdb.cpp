@@ -12,6 +12,7 @@
 #include "io/readers.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
+#include "volcast/input_file.h"
 
 namespace volcast::io {
 
@@ -31,6 +32,7 @@ Volume readVdb(const std::string& path, const LoadContext& ctx) {
   std::call_once(init, [] { openvdb::initialize(); });
   // io::Stream over our own ifstream: a truncated file leaves the stream failed, which
   // io::File would not tell (it returns grids with missing voxel buffers).
+  requireInputFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throwBadInput(path, "file", "a readable file", "cannot open");
   openvdb::GridPtrVecPtr grids;
@@ -94,6 +96,7 @@ Volume readVdb(const std::string& path, const LoadContext& ctx) {
     for (int r = 0; r < 3; ++r)
       g.direction[r * 3 + a] = g.spacing[a] > 0 ? v[r] / g.spacing[a] : (r == a ? 1 : 0);
   }
+  g.spacingField = "transform (voxel size)";
   spec.maxDecodedBytes = dense * 4;  // bounded above by the active-voxel check
   if (!base->isType<openvdb::FloatGrid>()) {
     ctx.note("grid " + base->getName() + " (" + base->valueType() + ") converted to f32");
