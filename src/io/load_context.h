@@ -31,8 +31,7 @@ struct LoadContext {
   // larger than the ceiling is BadInput naming path and field).
   std::shared_ptr<MappedFile> open(const std::string& file, const std::string& field) const;
   // resolve + open, for a detached data file named in a header field; errors name the header.
-  std::shared_ptr<MappedFile> openDetached(const std::string& name,
-                                           const std::string& field) const;
+  std::shared_ptr<MappedFile> openDetached(const std::string& name, const std::string& field) const;
 };
 
 }  // namespace volcast::io

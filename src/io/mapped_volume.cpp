@@ -160,8 +160,8 @@ Volume mapRawVolume(const std::string& path, const RawParams& p) {
 Volume mapNrrdVolume(const std::string& path) {
   // The header, read (not mapped) from the first bytes of the file.
   const auto head = io::MappedFile::openPrefix(path, kMaxHeaderBytes);
-  std::istringstream in(std::string(reinterpret_cast<const char*>(head->bytes().data()),
-                                    head->size()));
+  std::istringstream in(
+      std::string(reinterpret_cast<const char*>(head->bytes().data()), head->size()));
   std::string line;
   if (!std::getline(in, line) || line.rfind("NRRD000", 0) != 0) {
     throwBadInput(path, "magic", "NRRD0001..NRRD0005", "'" + line.substr(0, 16) + "'");

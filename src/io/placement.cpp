@@ -29,8 +29,8 @@ std::array<double, 3> flipXY(const std::array<double, 3>& p) noexcept {
   return {-p[0], -p[1], p[2]};
 }
 
-void checkSpacing(const std::string& file, const std::string& field,
-                  const std::array<double, 3>& s, const Dims& dims) {
+void checkSpacing(const std::string& file, const std::string& field, const std::array<double, 3>& s,
+                  const Dims& dims) {
   const int64_t n[3] = {dims.x, dims.y, dims.z};
   for (int a = 0; a < 3; ++a) {
     // Written so that NaN fails too.

@@ -16,8 +16,9 @@ ImageFormat imageFormatFor(const std::string& path, const std::string& flag) {
     }
     return ImageFormat::Exr;
   }
-  throw Error(ErrorKind::Usage, flag + ": expected a .png or .exr path (the format is chosen by "
-                                       "the extension), found '" +
+  throw Error(ErrorKind::Usage, flag +
+                                    ": expected a .png or .exr path (the format is chosen by "
+                                    "the extension), found '" +
                                     path + "'");
 }
 

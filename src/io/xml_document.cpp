@@ -59,10 +59,10 @@ XmlDocument parseXml(std::string_view s, const std::string& file) {
   const pugi::xml_parse_result r =
       parsed->load_buffer(xml.data(), xml.size(), pugi::parse_default, pugi::encoding_utf8);
   // Cut at <AppendedData>, the text ends with its elements still open: pugixml keeps what it
-  // parsed and reports exactly that, at the very end.
+  // parsed and reports exactly that, at the last byte.
   const bool cutOpen = doc.appendedStart != std::string_view::npos &&
                        r.status == pugi::status_end_element_mismatch &&
-                       std::size_t(r.offset) >= xml.size();
+                       std::size_t(r.offset) + 1 >= xml.size();
   if (!r && !cutOpen) {
     fail(file, std::string(r.description()) + " at byte " + std::to_string(r.offset));
   }

@@ -136,8 +136,7 @@ void AtomicOutput::commit() {
   committed_ = true;
 }
 
-void writeFileAtomically(const std::string& path, std::string_view bytes,
-                         const std::string& flag) {
+void writeFileAtomically(const std::string& path, std::string_view bytes, const std::string& flag) {
   AtomicOutput out(path, flag);
   out.write(bytes.data(), bytes.size());
   out.commit();

@@ -120,7 +120,7 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheProblem) {
   // Dims whose product overflows 64 bits.
   EXPECT_CLI("render " + raw + " --dims 4294967296,4294967296,4294967296 --type f32" + o, 2, raw);
   // Dims beyond this machine's memory, with a file of exactly that size (sparse, so it costs
-  // no disk): refused before allocating.
+  // no disk): refused before reading, as a file larger than the memory ceiling.
   const std::string huge = out("huge.raw");
   const uint64_t plane = uint64_t(4096) * 4096;
   const uint64_t depth = 2 * physicalMemoryBytes() / plane + 1;  // twice the memory, in u8
@@ -131,7 +131,7 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheProblem) {
     if (!ec) {
       EXPECT_CLI("render " + huge + " --dims 4096,4096," + std::to_string(depth) +
                      " --type u8 --size 8" + o,
-                 2, huge, "dimensions", "at most");
+                 2, huge, "memory ceiling", "at most");
     } else {
       std::printf(
           "note: no sparse %llu-byte file here (%s); memory refusal checked in "

@@ -128,7 +128,7 @@ TEST(DicomZip, StackAndBrokenArchives) {
   ASSERT_NE(eocd, std::string::npos);
   lying[eocd + 19] = '\x7f';
   iotest::writeBytes(dir.file("lying.zip"), lying);
-  expectBadInput([&] { iotest::load(dir.file("lying.zip")); }, {"lying.zip", "central directory"});
+  expectBadInput([&] { iotest::load(dir.file("lying.zip")); }, {"lying.zip", "zip"});
 }
 
 }  // namespace

@@ -35,13 +35,18 @@ void expectSameVoxelsAndGeometry(const Volume& a, const Volume& b) {
     EXPECT_NEAR(a.direction[i], b.direction[i], 1e-6f);
 }
 
+// A fresh name per round trip: a process never writes over a file it has read
+// (volcast/output_file.h).
 TEST(NrrdRoundTrip, EveryTypeAndEncodingIsVoxelIdentical) {
   TempDir dir;
   uint32_t seed = 1;
+  int round = 0;
   for (VoxelType t : {VoxelType::U8, VoxelType::U16, VoxelType::I16, VoxelType::F32}) {
     const Volume v = randomOblique(t, seed++);
     for (NrrdEncoding e : {NrrdEncoding::Raw, NrrdEncoding::Gzip}) {
-      for (const char* name : {"v.nrrd", "v.nhdr"}) {
+      for (const char* ext : {".nrrd", ".nhdr"}) {
+        std::string name = "v";  // appended: GCC 12's -Wrestrict false positive on "v" + ...
+        name += std::to_string(round++) + ext;
         const std::string path = dir.file(name);
         writeNrrd(path, v, e);
         SCOPED_TRACE(std::string(toString(t)) + " " + name +
@@ -58,9 +63,10 @@ TEST(NrrdRoundTrip, RealDatasetsConvertAndReloadIdentically) {
   TempDir dir;
   for (const std::string& path : {flair, headsq}) {
     const Volume v = iotest::load(path);
-    writeNrrd(dir.file("out.nrrd"), v, NrrdEncoding::Gzip);
+    const std::string out = dir.file(std::filesystem::path(path).stem().string() + ".nrrd");
+    writeNrrd(out, v, NrrdEncoding::Gzip);
     std::vector<std::string> notes;
-    const Volume back = iotest::load(dir.file("out.nrrd"), &notes);
+    const Volume back = iotest::load(out, &notes);
     expectSameVoxelsAndGeometry(v, back);
     EXPECT_TRUE(notes.empty()) << "a normalised file needs no reorientation: " << notes[0];
   }

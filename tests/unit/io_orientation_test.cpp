@@ -122,15 +122,13 @@ TEST(Placement, ObliqueDirectionsKeepTheResidualRotation) {
   }
 }
 
-TEST(Placement, NegativeSpacingReversesItsAxis) {
+// Issue 18: a negative spacing is refused like zero (a reversed axis is a direction's job).
+TEST(Placement, NegativeSpacingIsRefused) {
   FileGeometry g;
   g.dims = {3, 2, 2};
   g.spacing = {-2.0, 1.0, 1.0};
-  expectWorldPreserved(g, 4);
-  const Placement p = placeAxisAligned(g, "t");
-  EXPECT_TRUE(p.map.flip[0]);
-  EXPECT_FLOAT_EQ(p.spacing[0], 2.0f);
-  EXPECT_FLOAT_EQ(p.origin[0], -4.0f);
+  g.spacingField = "spacings";
+  iotest::expectBadInput([&] { placeAxisAligned(g, "f.nrrd"); }, {"f.nrrd: spacings", "-2"});
 }
 
 TEST(Placement, RefusesDegenerateGeometryNamingTheField) {

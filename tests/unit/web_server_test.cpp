@@ -252,6 +252,25 @@ TEST(WebServer, BadMessagesGetAnErrorAndTheSessionGoesOn) {
     f = c.nextFrame();
 }
 
+// Issue 18: nesting deep enough to overflow a recursive parser's stack, within the size limit.
+TEST(WebServer, DeeplyNestedMessagesGetAnErrorAndTheSessionGoesOn) {
+  RunningServer server;
+  WsClient c(server);
+  EXPECT_EQ(c.nextText()["type"], "hello");
+  const std::string deep(60000, '[');
+  for (const std::string& bad : {deep, R"({"type":"update","tf":)" + deep,
+                                 R"({"type":"update","tf":{"points":)" + deep + "}}"}) {
+    c.sendText(bad);
+    const json e = c.nextText();
+    EXPECT_EQ(e["type"], "error");
+    EXPECT_NE(e["message"].get<std::string>().find("nesting"), std::string::npos) << e.dump();
+  }
+  c.sendText(R"({"type":"update","seq":78})");
+  json f = c.nextFrame();
+  while (f["inputSeq"] != 78)
+    f = c.nextFrame();
+}
+
 TEST(WebServer, OversizedMessageClosesOnlyThatClient) {
   Limits limits;
   limits.maxMessageBytes = 4096;
