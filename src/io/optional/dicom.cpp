@@ -1,18 +1,21 @@
 // DICOM series through GDCM (any transfer syntax GDCM decodes, JPEG 2000 lossless included):
 // a folder, one file of a series (its folder's series is read), or a .zip. Slices are sorted by
-// ImagePositionPatient along the slice normal; the slice spacing comes from those positions
-// (never SliceThickness); Rescale Slope/Intercept are applied (CT in HU). A gap, a duplicate
-// position, or a slice of another size/orientation/type is an error naming the file.
+// ImagePositionPatient along the slice normal; the slice spacing is the mean step of those
+// positions (never SliceThickness; rounded positions are fine, with a note); Rescale
+// Slope/Intercept are applied (CT in HU). A missing slice, a duplicate position, or a slice of
+// another size/orientation/type is an error naming the files.
 #include <gdcmAttribute.h>
 #include <gdcmImage.h>
 #include <gdcmImageHelper.h>
 #include <gdcmImageReader.h>
 #include <gdcmReader.h>
+#include <gdcmTrace.h>
 #include <gdcmTransferSyntax.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -59,6 +62,36 @@ struct SliceInfo {
 // is refused after a few bytes, not after expanding it.
 constexpr uint64_t kZipHeaderBytes = uint64_t(8) << 20;
 constexpr uint64_t kZipHeaderSlack = uint64_t(16) << 20;  // a member beyond its pixels
+
+// GDCM's warnings and errors (OpenJPEG's included) go to a buffer while a series is read, not
+// to stderr: the user sees one message, ours, with GDCM's first complaint as its reason.
+class GdcmMessages {
+ public:
+  GdcmMessages() : previous_(gdcm::Trace::GetStream()) { gdcm::Trace::SetStream(buffer_); }
+  ~GdcmMessages() { gdcm::Trace::SetStream(previous_); }
+  GdcmMessages(const GdcmMessages&) = delete;
+  GdcmMessages& operator=(const GdcmMessages&) = delete;
+  void clear() { buffer_.str(""); }
+  // The first message line GDCM wrote since clear() (its "In FILE, line N" lines left out).
+  std::string first() const {
+    std::istringstream in(buffer_.str());
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line.rfind("Warning: In ", 0) == 0 || line.rfind("Error: In ", 0) == 0)
+        continue;
+      return line;
+    }
+    return "";
+  }
+  // "GDCM could not WHAT (its first complaint)".
+  std::string reason(const std::string& what) const {
+    const std::string f = first();
+    return "GDCM could not " + what + (f.empty() ? "" : " (" + f + ")");
+  }
+
+ private:
+  std::ostream& previous_;
+  std::ostringstream buffer_;
+};
 
 class SeriesSource {
  public:
@@ -156,6 +189,53 @@ std::string vecText(const double* v, int n) {
   return s + ")";
 }
 
+// The step between sorted slices: the mean of their position steps. Scanners that round
+// ImagePositionPatient (to 0.1 mm, say) give steps that vary by a few per cent; those load with a
+// note naming the largest deviation (as ITK and Slicer do). A step beyond 1.5x the median (a
+// missing slice), below 0.5x (an extra or interleaved one) or zero (a duplicate) is refused,
+// naming the two files.
+double sliceStep(const std::vector<SliceInfo>& slices, const LoadContext& ctx) {
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < slices.size(); ++i)
+    gaps.push_back(slices[i].along - slices[i - 1].along);
+  std::vector<double> sorted = gaps;
+  std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const auto between = [&](std::size_t i) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4g mm", gaps[i]);
+    return std::string(buf) + " between " + slices[i].source.label + " and " +
+           slices[i + 1].source.label;
+  };
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    if (gaps[i] < 1e-4) {
+      throwBadInput(slices[i + 1].source.label, "ImagePositionPatient",
+                    "a position distinct from every other slice",
+                    "the same as " + slices[i].source.label + " (a duplicate slice)");
+    }
+    if (gaps[i] > 1.5 * median || gaps[i] < 0.5 * median) {
+      throwBadInput(ctx.path, "slice spacing (ImagePositionPatient)",
+                    "steps near the median " + std::to_string(median) + " mm",
+                    between(i) + (gaps[i] > 1.5 * median ? " (a missing slice?)"
+                                                         : " (an extra or interleaved slice?)"));
+    }
+  }
+  const double mean = (slices.back().along - slices.front().along) / double(gaps.size());
+  std::size_t worst = 0;
+  for (std::size_t i = 1; i < gaps.size(); ++i)
+    if (std::fabs(gaps[i] - mean) > std::fabs(gaps[worst] - mean)) worst = i;
+  const double deviation = std::fabs(gaps[worst] - mean);
+  if (deviation > std::max(1e-4 * mean, 1e-5)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "slice positions are not evenly spaced: using their mean step %.6g mm; the "
+                  "largest deviation is %.3g mm (%.2g%%), ",
+                  mean, deviation, 100.0 * deviation / mean);
+    ctx.note(buf + between(worst));
+  }
+  return mean;
+}
+
 Volume readSeries(std::vector<SliceInfo> slices, const SeriesSource& source,
                   const LoadContext& ctx) {
   const std::string& where = ctx.path;
@@ -243,31 +323,7 @@ Volume readSeries(std::vector<SliceInfo> slices, const SeriesSource& source,
                       std::to_string(s.frames));
       }
     }
-    std::vector<double> gaps;
-    for (std::size_t i = 1; i < slices.size(); ++i)
-      gaps.push_back(slices[i].along - slices[i - 1].along);
-    std::vector<double> sorted = gaps;
-    std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
-    dz = sorted[sorted.size() / 2];
-    for (std::size_t i = 0; i < gaps.size(); ++i) {
-      if (gaps[i] < 1e-4) {
-        throwBadInput(slices[i + 1].source.label, "ImagePositionPatient",
-                      "a position distinct from every other slice",
-                      "the same as " + slices[i].source.label + " (a duplicate slice)");
-      }
-    }
-    if (!(dz > 1e-4))
-      throwBadInput(where, "ImagePositionPatient", "distinct slice positions", "none");
-    for (std::size_t i = 0; i < gaps.size(); ++i) {
-      if (std::fabs(gaps[i] - dz) > std::max(0.01 * dz, 1e-3)) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "%.4g mm between %s and %s", gaps[i],
-                      slices[i].source.label.c_str(), slices[i + 1].source.label.c_str());
-        throwBadInput(where, "slice spacing (ImagePositionPatient)",
-                      "uniform steps of " + std::to_string(dz) + " mm",
-                      std::string(buf) + (gaps[i] > 1.5 * dz ? " (a missing slice?)" : ""));
-      }
-    }
+    dz = sliceStep(slices, ctx);
   }
   bool uniformRescale = true;
   for (const auto& s : slices)
@@ -316,15 +372,22 @@ Volume readSeries(std::vector<SliceInfo> slices, const SeriesSource& source,
   const uint64_t sliceBytes =
       uint64_t(ref.rows) * ref.cols * uint64_t(bytes) * (multiFrame ? ref.frames : 1);
   std::vector<char> buf;
+  GdcmMessages messages;
   Progress progress = ctx.progress(slices.size());
   for (std::size_t i = 0; i < slices.size(); ++i) {
     const SliceInfo& s = slices[i];
     gdcm::ImageReader reader;
     std::string memory;
     std::unique_ptr<std::istringstream> stream;
+    messages.clear();
     source.open(reader, s.source, memory, stream, 0, sliceBytes + kZipHeaderSlack);
     if (!reader.Read()) {
-      throwBadInput(s.source.label, "DICOM file", "a readable image", "GDCM could not read it");
+      throwBadInput(s.source.label, "DICOM file", "a readable image", messages.reason("read it"));
+    }
+    // A truncated or broken fragment of encapsulated pixels: refused before a codec sees it.
+    if (const std::string f = messages.first(); f.find("Fragment") != std::string::npos) {
+      throwBadInput(s.source.label, "pixel data", "complete encapsulated pixel data",
+                    "a broken fragment (GDCM: " + f + ")");
     }
     const gdcm::Image& image = reader.GetImage();
     if (image.GetBufferLength() != sliceBytes) {
@@ -337,7 +400,7 @@ Volume readSeries(std::vector<SliceInfo> slices, const SeriesSource& source,
                     "decodable pixels (transfer syntax " +
                         std::string(gdcm::TransferSyntax::GetTSString(image.GetTransferSyntax())) +
                         ")",
-                    "GDCM could not decode them");
+                    messages.reason("decode them"));
     }
     // Only BitsStored bits are the value (the rest may hold overlays): mask, sign-extend.
     if (ref.bitsStored < ref.bitsAllocated && bytes == 2) {
@@ -372,6 +435,7 @@ bool looksLikeCandidate(const fs::directory_entry& e) {
 }  // namespace
 
 Volume readDicom(const std::string& path, const LoadContext& ctx) {
+  const GdcmMessages messages;  // headers of files that are not DICOM: skipped quietly
   fs::path dir = path;
   std::string onlySeries;
   const SeriesSource source(nullptr);
@@ -381,7 +445,7 @@ Volume readDicom(const std::string& path, const LoadContext& ctx) {
     SliceSource self{path, -1, path};
     const auto info = readSliceHeader(self, source, fs::file_size(path));
     if (!info)
-      throwBadInput(path, "DICOM file", "a readable DICOM image", "GDCM could not read it");
+      throwBadInput(path, "DICOM file", "a readable DICOM image", messages.reason("read it"));
     onlySeries = info->series;
     dir = fs::path(path).parent_path();
     if (dir.empty()) dir = ".";
@@ -419,6 +483,7 @@ Volume readDicom(const std::string& path, const LoadContext& ctx) {
 }
 
 Volume readDicomZip(const std::shared_ptr<MappedFile>& zipFile, const LoadContext& ctx) {
+  const GdcmMessages messages;
   const ZipArchive zip(zipFile->bytes(), ctx.path);
   const SeriesSource source(&zip);
   std::vector<SliceInfo> slices;
