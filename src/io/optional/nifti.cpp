@@ -74,6 +74,7 @@ struct CheckedHeader {
   int version;  // 1 or 2 (Analyze 7.5 counts as 1 without a magic)
   bool swap;
   int64_t dims[8];
+  double pixdim[8];  // as stored (nifticlib quietly turns 0 and Inf into 1)
   StoredType stored;
   int64_t voxOffset;
 };
@@ -115,6 +116,8 @@ CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::stri
     for (int i = 0; i < 8; ++i)
       c.dims[i] = get<int16_t>(h, 40 + 2 * i, c.swap);
     dt = get<int16_t>(h, 70, c.swap);
+    for (int i = 0; i < 8; ++i)
+      c.pixdim[i] = get<float>(h, 76 + 4 * i, c.swap);
     const float off = get<float>(h, 108, c.swap);
     if (!std::isfinite(off) || off < 0 || off > 1e12f) {
       throwBadInput(file, "vox_offset", "a byte offset >= 0", std::to_string(off));
@@ -124,6 +127,8 @@ CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::stri
     for (int i = 0; i < 8; ++i)
       c.dims[i] = get<int64_t>(h, 16 + 8 * i, c.swap);
     dt = get<int16_t>(h, 12, c.swap);
+    for (int i = 0; i < 8; ++i)
+      c.pixdim[i] = get<double>(h, 104 + 8 * i, c.swap);
     c.voxOffset = get<int64_t>(h, 168, c.swap);
     if (c.voxOffset < 0)
       throwBadInput(file, "vox_offset", "a byte offset >= 0", std::to_string(c.voxOffset));
@@ -230,7 +235,8 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     g.origin = flipXY(origin);
   } else {
     for (int a = 0; a < 3; ++a) {
-      g.spacing[a] = nim->pixdim[a + 1];  // checked with the other readers' spacing
+      // As stored (checked with every reader's spacing); an axis the file lacks (2D) is 1.
+      g.spacing[a] = a < c2.dims[0] ? c2.pixdim[a + 1] : 1.0;
     }
     g.spacingField = "pixdim";
     ctx.note("no qform or sform (Analyze-style): axes taken as they are, spacing from pixdim");
