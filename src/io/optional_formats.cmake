@@ -78,6 +78,7 @@ if(VOLCAST_OPENVDB_INCLUDE AND VOLCAST_OPENVDB_LIB AND VOLCAST_TBB_LIB AND VOLCA
   _volcast_io_imported(volcast_openvdb "${VOLCAST_OPENVDB_INCLUDE}" ${VOLCAST_OPENVDB_LIB}
                        ${VOLCAST_TBB_LIB} PkgConfig::VOLCAST_IMATH)
   _volcast_io_use(vdb.cpp VOLCAST_WITH_VDB "OpenVDB (libopenvdb)" volcast_openvdb)
+  target_sources(volcast_io PRIVATE ${_io_optional}/vdb_layout.cpp)
 else()
   list(APPEND VOLCAST_IO_FORMATS_OFF "OpenVDB (install libopenvdb-dev)")
 endif()

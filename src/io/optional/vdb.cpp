@@ -6,17 +6,76 @@
 #include <openvdb/tools/Dense.h>
 
 #include <cmath>
-#include <fstream>
+#include <iostream>
+#include <istream>
 #include <mutex>
+#include <span>
+#include <sstream>
+#include <streambuf>
 
+#include "io/optional/vdb_layout.h"
 #include "io/readers.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
-#include "volcast/input_file.h"
 
 namespace volcast::io {
 
 namespace {
+
+// The file's bytes as an istream for OpenVDB: reading past the end throws (failbit) instead of
+// leaving OpenVDB with unread values and a failed stream it does not look at.
+class BytesBuf : public std::streambuf {
+ public:
+  explicit BytesBuf(std::span<const std::byte> b) {
+    char* p = const_cast<char*>(reinterpret_cast<const char*>(b.data()));
+    setg(p, p, p + b.size());
+  }
+
+ protected:
+  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
+    const off_type base = dir == std::ios_base::beg   ? 0
+                          : dir == std::ios_base::cur ? gptr() - eback()
+                                                      : egptr() - eback();
+    return seekpos(pos_type(base + off), std::ios_base::in);
+  }
+  pos_type seekpos(pos_type pos, std::ios_base::openmode) override {
+    if (pos < 0 || pos > egptr() - eback()) return pos_type(off_type(-1));
+    setg(eback(), eback() + off_type(pos), egptr());
+    return pos;
+  }
+};
+
+// OpenVDB's warnings about a corrupt file go to std::cerr; while it reads they are kept out of
+// the user's way (the error, if any, is ours).
+class QuietCerr {
+ public:
+  QuietCerr() : old_(std::cerr.rdbuf(sink_.rdbuf())) {}
+  ~QuietCerr() { std::cerr.rdbuf(old_); }
+  QuietCerr(const QuietCerr&) = delete;
+  QuietCerr& operator=(const QuietCerr&) = delete;
+
+ private:
+  std::ostringstream sink_;
+  std::streambuf* old_;
+};
+
+openvdb::GridPtrVecPtr readGrids(std::span<const std::byte> bytes, const std::string& path) {
+  const QuietCerr quiet;
+  BytesBuf buf(bytes);
+  std::istream in(&buf);
+  in.exceptions(std::ios::failbit | std::ios::badbit);
+  try {
+    openvdb::io::Stream stream(in, /*delayLoad=*/false);
+    return stream.getGrids();
+  } catch (const openvdb::Exception& e) {
+    throwBadInput(path, "VDB data", "a readable OpenVDB file", e.what());
+  } catch (const std::ios_base::failure&) {
+    throwBadInput(path, "VDB data", "complete grids", "the file ending early (truncated)");
+  } catch (const std::bad_alloc&) {
+    throwBadInput(path, "VDB data", "sizes the file can hold",
+                  "one too large to allocate (a corrupt size field)");
+  }
+}
 
 // Densifies grid over bbox into an x-fastest float buffer (OpenVDB's LayoutXYZ).
 template <class GridT>
@@ -30,21 +89,12 @@ void densify(const GridT& grid, const openvdb::CoordBBox& bbox, float* out) {
 Volume readVdb(const std::string& path, const LoadContext& ctx) {
   static std::once_flag init;
   std::call_once(init, [] { openvdb::initialize(); });
-  // io::Stream over our own ifstream: a truncated file leaves the stream failed, which
-  // io::File would not tell (it returns grids with missing voxel buffers).
-  requireInputFile(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throwBadInput(path, "file", "a readable file", "cannot open");
-  openvdb::GridPtrVecPtr grids;
-  try {
-    openvdb::io::Stream stream(in, /*delayLoad=*/false);
-    grids = stream.getGrids();
-  } catch (const openvdb::Exception& e) {
-    throwBadInput(path, "VDB data", "a readable OpenVDB file", e.what());
-  }
-  if (!in) {
-    throwBadInput(path, "VDB data", "complete grids", "the file ending early (truncated)");
-  }
+  // Read into memory (the input guard, the memory ceiling), its layout checked, then parsed by
+  // io::Stream over those bytes (io::File would return grids with missing voxel buffers for a
+  // truncated file, and memory-maps it).
+  const auto file = ctx.open(path, "file");
+  checkVdbLayout(file->bytes(), path);
+  const openvdb::GridPtrVecPtr grids = readGrids(file->bytes(), path);
   openvdb::GridBase::Ptr base;
   std::string names;
   for (const auto& g : *grids) {

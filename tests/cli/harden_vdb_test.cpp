@@ -1,0 +1,61 @@
+// Issue 18, item 6: broken OpenVDB files must not blow up memory. The first 300 bytes of a real
+// file, truncations anywhere, and random bytes after a valid header are refused (or, where the
+// bytes happen to parse, loaded) with memory bounded by the file's size, never gigabytes.
+#include "harden_support.h"
+#include "test_support.h"
+
+namespace volcast {
+namespace {
+
+using harden::describe;
+using harden::TempDir;
+
+harden::RunLimits bounded() {
+  harden::RunLimits l;
+  l.addressSpaceBytes = uint64_t(3) << 30;  // the unfixed reader went past 5 GiB
+  l.timeoutSeconds = 60;
+  return l;
+}
+
+void expectBounded(const harden::Run& r, bool mayLoad) {
+  EXPECT_EQ(r.signal, 0) << describe(r);
+  EXPECT_FALSE(r.timedOut);
+  if (!mayLoad || r.code != 0) {
+    EXPECT_EQ(r.code, 2) << describe(r);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one message:\n" << r.err;
+  }
+  EXPECT_LT(r.maxRssKb, 400 * 1024) << describe(r);
+}
+
+TEST(HardenVdb, TruncatedFilesAreRefusedWithBoundedMemory) {
+  VOLCAST_REQUIRE_DATASET(smoke, "openvdb-js/smoke.vdb");
+  VOLCAST_REQUIRE_FORMAT("vdb");
+  TempDir dir;
+  auto rng = harden::seededRng();
+  const std::string bytes = harden::slurp(smoke);
+  for (const std::size_t n :
+       {std::size_t(300), std::size_t(64 + rng() % 1000), std::size_t(rng() % bytes.size())}) {
+    SCOPED_TRACE(n);
+    iotest::writeBytes(dir.file("t.vdb"), bytes.substr(0, n));
+    expectBounded(harden::volcast({"info", dir.file("t.vdb")}, dir, bounded()), false);
+  }
+}
+
+TEST(HardenVdb, RandomBytesAfterAValidHeaderStayBounded) {
+  VOLCAST_REQUIRE_DATASET(smoke, "openvdb-js/smoke.vdb");
+  VOLCAST_REQUIRE_FORMAT("vdb");
+  TempDir dir;
+  auto rng = harden::seededRng();
+  const std::string bytes = harden::slurp(smoke);
+  for (int trial = 0; trial < 4; ++trial) {
+    // Keep the header and some of the metadata, grid descriptor or tree; the rest is noise.
+    const std::size_t keep = 64 + rng() % (trial < 2 ? 1024 : 65536);
+    SCOPED_TRACE(keep);
+    iotest::writeBytes(dir.file("r.vdb"),
+                       bytes.substr(0, keep) + harden::randomBytes(rng, bytes.size() - keep));
+    expectBounded(harden::volcast({"info", dir.file("r.vdb")}, dir, bounded()), true);
+  }
+}
+
+}  // namespace
+}  // namespace volcast
