@@ -1,5 +1,5 @@
-// libFuzzer target: the zip reader used for zip'd DICOM series (central directory parsing and
-// member extraction, capped at 1 MiB per member).
+// libFuzzer target: the zip reader used for zip'd DICOM series (libzip under our interface):
+// the archive's directory, each member's first bytes and its whole content (capped at 1 MiB).
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -13,6 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                       "fuzz-input");
     for (const auto& m : zip.members()) {
       try {
+        (void)zip.extractPrefix(m, 132);
         (void)zip.extract(m, 1 << 20);
       } catch (const volcast::Error&) {
       }

@@ -152,6 +152,13 @@ Volume readFile(const std::string& format, const std::string& path,
     notBuiltIn(path, format, "nifticlib (libnifti2-dev)");
 #endif
   }
+  if (format == "vdb") {
+#ifdef VOLCAST_WITH_VDB
+    return io::readVdb(file, ctx);
+#else
+    notBuiltIn(path, format, "OpenVDB (libopenvdb-dev)");
+#endif
+  }
   if (format == "dicom") {
 #ifdef VOLCAST_WITH_DICOM
     if (file->size() >= 4 && std::memcmp(file->bytes().data(), "PK\x03\x04", 4) == 0) {
@@ -242,13 +249,6 @@ Volume loadVolume(const std::string& path, const LoadOptions& options) {
       return io::readTiff(path, ctx);
 #else
       notBuiltIn(path, format, "libtiff (libtiff-dev)");
-#endif
-    }
-    if (format == "vdb") {
-#ifdef VOLCAST_WITH_VDB
-      return io::readVdb(path, ctx);
-#else
-      notBuiltIn(path, format, "OpenVDB (libopenvdb-dev)");
 #endif
     }
     if (format.empty()) {

@@ -31,7 +31,7 @@ Volume readNifti(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx
 Volume readDicom(const std::string& path, const LoadContext& ctx);
 Volume readDicomZip(const std::shared_ptr<MappedFile>& zip, const LoadContext& ctx);
 Volume readTiff(const std::string& path, const LoadContext& ctx);
-Volume readVdb(const std::string& path, const LoadContext& ctx);
+Volume readVdb(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
 
 // Reads a format from memory: detached files are refused, no progress bar. For fuzzing and
 // for tests of malformed input.

@@ -16,6 +16,11 @@ fs::path fuzzDir() {
   return fs::path(__FILE__).parent_path().parent_path().parent_path() / "fuzz";
 }
 
+// Formats through an optional library are replayed only when volcast was built with it.
+bool libraryFormatAvailable(const std::string& format) {
+  return (format != "nifti" && format != "vdb") || iotest::formatAvailable(format);
+}
+
 // Returns true when it loaded, false on a volcast::Error; anything else fails the test.
 bool readOne(const std::string& format, const fs::path& file) {
   const std::string bytes = iotest::readBytes(file.string());
@@ -24,8 +29,14 @@ bool readOne(const std::string& format, const fs::path& file) {
   try {
     if (format == "zip") {
       const io::ZipArchive zip(span, file.string());
-      for (const auto& m : zip.members())
+      for (const auto& m : zip.members()) {
+        (void)zip.extractPrefix(m, 132);
         (void)zip.extract(m, 1 << 20);
+      }
+      return true;
+    }
+    if (format == "tf") {
+      (void)TransferFunction::fromJson(bytes, file.string());
       return true;
     }
     std::vector<std::string> notes;
@@ -49,7 +60,7 @@ TEST(FuzzCorpus, SeedsLoadAndFindingsFailCleanly) {
   int seeds = 0, findings = 0;
   for (const auto& formatDir : fs::directory_iterator(dir / "corpus")) {
     const std::string format = formatDir.path().filename().string();
-    if (format == "nifti" && !iotest::formatAvailable("nifti")) continue;
+    if (!libraryFormatAvailable(format)) continue;
     for (const auto& f : fs::directory_iterator(formatDir.path())) {
       ++seeds;
       // vtk.js metadata names an external data file, which in-memory reading refuses.
@@ -60,7 +71,7 @@ TEST(FuzzCorpus, SeedsLoadAndFindingsFailCleanly) {
   if (fs::exists(dir / "regressions")) {
     for (const auto& formatDir : fs::directory_iterator(dir / "regressions")) {
       const std::string format = formatDir.path().filename().string();
-      if (format == "nifti" && !iotest::formatAvailable("nifti")) continue;
+      if (!libraryFormatAvailable(format)) continue;
       for (const auto& f : fs::directory_iterator(formatDir.path())) {
         ++findings;
         readOne(format, f.path());  // either outcome; only crashes and foreign exceptions fail

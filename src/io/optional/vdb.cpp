@@ -86,13 +86,12 @@ void densify(const GridT& grid, const openvdb::CoordBBox& bbox, float* out) {
 
 }  // namespace
 
-Volume readVdb(const std::string& path, const LoadContext& ctx) {
+Volume readVdb(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx) {
+  const std::string& path = ctx.path;
   static std::once_flag init;
   std::call_once(init, [] { openvdb::initialize(); });
-  // Read into memory (the input guard, the memory ceiling), its layout checked, then parsed by
-  // io::Stream over those bytes (io::File would return grids with missing voxel buffers for a
-  // truncated file, and memory-maps it).
-  const auto file = ctx.open(path, "file");
+  // The file's bytes (read, not mapped), their layout checked, then parsed by io::Stream over
+  // them (io::File would return grids with missing voxel buffers for a truncated file).
   checkVdbLayout(file->bytes(), path);
   const openvdb::GridPtrVecPtr grids = readGrids(file->bytes(), path);
   openvdb::GridBase::Ptr base;
