@@ -24,6 +24,7 @@ for target in $(cat "$build/targets.txt"); do
   log="$work/$target.log"
   echo "== fuzz_$target for ${seconds}s"
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+     LSAN_OPTIONS=suppressions="$PWD/fuzz/lsan.supp":print_suppressions=0 \
      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
      "$build/fuzz_$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
        -max_len=65536 -artifact_prefix="$work/artifacts-$target/" -print_final_stats=1 \

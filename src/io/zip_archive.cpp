@@ -28,19 +28,19 @@ ZipArchive::ZipArchive(std::span<const std::byte> bytes, std::string name)
   zip_error_init(&err);
   zip_source_t* src = zip_source_buffer_create(bytes.data(), bytes.size(), 0, &err);
   if (!src) throwBadInput(name_, "zip", "a readable zip archive", zipError(&err));
-  archive_ = zip_open_from_source(src, ZIP_RDONLY | ZIP_CHECKCONS, &err);
+  archive_.reset(zip_open_from_source(src, ZIP_RDONLY | ZIP_CHECKCONS, &err));
   if (!archive_) {
     zip_source_free(src);
     throwBadInput(name_, "zip", "a readable zip archive", zipError(&err));
   }
   zip_error_fini(&err);
-  const zip_int64_t n = zip_get_num_entries(archive_, 0);
+  const zip_int64_t n = zip_get_num_entries(archive_.get(), 0);
   for (zip_int64_t i = 0; i < n; ++i) {
     zip_stat_t st;
     zip_stat_init(&st);
-    if (zip_stat_index(archive_, zip_uint64_t(i), 0, &st) != 0) {
+    if (zip_stat_index(archive_.get(), zip_uint64_t(i), 0, &st) != 0) {
       throwBadInput(name_, "zip entry " + std::to_string(i), "a readable entry",
-                    zip_strerror(archive_));
+                    zip_strerror(archive_.get()));
     }
     ZipMember m;
     m.name = st.valid & ZIP_STAT_NAME ? st.name : "";
@@ -55,14 +55,14 @@ ZipArchive::ZipArchive(std::span<const std::byte> bytes, std::string name)
   }
 }
 
-ZipArchive::~ZipArchive() {
-  if (archive_) zip_discard(archive_);
+void ZipArchive::Discard::operator()(zip* z) const noexcept {
+  zip_discard(z);
 }
 
 std::string ZipArchive::read(const ZipMember& m, uint64_t n, bool whole) const {
   const std::string field = "zip member " + m.name;
-  std::unique_ptr<zip_file_t, FileCloser> f(zip_fopen_index(archive_, m.index, 0));
-  if (!f) throwBadInput(name_, field, "a readable member", zip_strerror(archive_));
+  std::unique_ptr<zip_file_t, FileCloser> f(zip_fopen_index(archive_.get(), m.index, 0));
+  if (!f) throwBadInput(name_, field, "a readable member", zip_strerror(archive_.get()));
   std::string out(std::size_t(n), '\0');
   uint64_t got = 0;
   while (got < n) {

@@ -26,7 +26,6 @@ class ZipArchive {
   // Opens the archive over bytes (which must outlive it); throws BadInput naming the archive
   // and field.
   ZipArchive(std::span<const std::byte> bytes, std::string name);
-  ~ZipArchive();
   ZipArchive(const ZipArchive&) = delete;
   ZipArchive& operator=(const ZipArchive&) = delete;
   const std::vector<ZipMember>& members() const noexcept { return members_; }
@@ -37,9 +36,12 @@ class ZipArchive {
   std::string extractPrefix(const ZipMember& m, uint64_t n) const;
 
  private:
+  struct Discard {
+    void operator()(zip* z) const noexcept;
+  };
   std::string read(const ZipMember& m, uint64_t n, bool whole) const;
   std::string name_;
-  zip* archive_ = nullptr;
+  std::unique_ptr<zip, Discard> archive_;  // freed also when the constructor throws
   std::vector<ZipMember> members_;
 };
 

@@ -22,27 +22,46 @@ namespace volcast::io {
 
 namespace {
 
-// The file's bytes as an istream for OpenVDB: reading past the end throws (failbit) instead of
-// leaving OpenVDB with unread values and a failed stream it does not look at.
+// The file's bytes as an istream for OpenVDB. Past the end it reads zeros (and says so after):
+// OpenVDB does not look at a failed stream, so a read that failed would leave it counting with
+// uninitialised values, and one that throws would leak the node being read (OpenVDB 10 inserts
+// a child only once it is complete). Zeros end every count; the bytes it can allocate for stay
+// bounded by what the file holds.
 class BytesBuf : public std::streambuf {
  public:
-  explicit BytesBuf(std::span<const std::byte> b) {
-    char* p = const_cast<char*>(reinterpret_cast<const char*>(b.data()));
-    setg(p, p, p + b.size());
+  explicit BytesBuf(std::span<const std::byte> b)
+      : begin_(const_cast<char*>(reinterpret_cast<const char*>(b.data()))),
+        end_(begin_ + b.size()) {
+    setg(begin_, begin_, end_);
   }
+  bool overran() const noexcept { return overrun_ > 0; }
 
  protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    if (overrun_ >= kMaxOverrun) return traits_type::eof();
+    static char zeros[1 << 16];
+    overrun_ += sizeof zeros;
+    setg(zeros, zeros, zeros + sizeof zeros);
+    return 0;
+  }
   pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
-    const off_type base = dir == std::ios_base::beg   ? 0
-                          : dir == std::ios_base::cur ? gptr() - eback()
-                                                      : egptr() - eback();
+    const off_type size = end_ - begin_;
+    const off_type here =
+        overran() ? size + off_type(overrun_) - (egptr() - gptr()) : gptr() - begin_;
+    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? here : size;
     return seekpos(pos_type(base + off), std::ios_base::in);
   }
   pos_type seekpos(pos_type pos, std::ios_base::openmode) override {
-    if (pos < 0 || pos > egptr() - eback()) return pos_type(off_type(-1));
-    setg(eback(), eback() + off_type(pos), egptr());
+    if (pos < 0 || pos > end_ - begin_) return pos_type(off_type(-1));
+    setg(begin_, begin_ + off_type(pos), end_);
     return pos;
   }
+
+ private:
+  static constexpr uint64_t kMaxOverrun = uint64_t(64) << 20;
+  char *begin_, *end_;
+  uint64_t overrun_ = 0;
 };
 
 // OpenVDB's warnings about a corrupt file go to std::cerr; while it reads they are kept out of
@@ -63,18 +82,20 @@ openvdb::GridPtrVecPtr readGrids(std::span<const std::byte> bytes, const std::st
   const QuietCerr quiet;
   BytesBuf buf(bytes);
   std::istream in(&buf);
-  in.exceptions(std::ios::failbit | std::ios::badbit);
+  openvdb::GridPtrVecPtr grids;
   try {
     openvdb::io::Stream stream(in, /*delayLoad=*/false);
-    return stream.getGrids();
+    grids = stream.getGrids();
   } catch (const openvdb::Exception& e) {
     throwBadInput(path, "VDB data", "a readable OpenVDB file", e.what());
-  } catch (const std::ios_base::failure&) {
-    throwBadInput(path, "VDB data", "complete grids", "the file ending early (truncated)");
   } catch (const std::bad_alloc&) {
     throwBadInput(path, "VDB data", "sizes the file can hold",
                   "one too large to allocate (a corrupt size field)");
   }
+  if (buf.overran() || !in) {
+    throwBadInput(path, "VDB data", "complete grids", "the file ending early (truncated)");
+  }
+  return grids;
 }
 
 // Densifies grid over bbox into an x-fastest float buffer (OpenVDB's LayoutXYZ).
