@@ -22,12 +22,16 @@ for target in $(cat "$build/targets.txt"); do
   cp fuzz/corpus/"$target"/* "$corpus"/ 2>/dev/null || true
   [ -d fuzz/regressions/"$target" ] && cp fuzz/regressions/"$target"/* "$corpus"/ 2>/dev/null || true
   log="$work/$target.log"
+  # OpenVDB allocates a zip block's stated size before reading it (a corrupt size asks for
+  # gigabytes that stay untouched: the read ends at the file's bytes); RSS stays limited.
+  extra=()
+  [ "$target" = vdb ] && extra=(-malloc_limit_mb=1048576)
   echo "== fuzz_$target for ${seconds}s"
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
      LSAN_OPTIONS=suppressions="$PWD/fuzz/lsan.supp":print_suppressions=0 \
      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
      "$build/fuzz_$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-       -max_len=65536 -artifact_prefix="$work/artifacts-$target/" -print_final_stats=1 \
+       -max_len=65536 -artifact_prefix="$work/artifacts-$target/" -print_final_stats=1 "${extra[@]}" \
        >"$log" 2>&1; then
     runs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')"
     summary+="  fuzz_$target: $runs executions, no crash"$'\n'

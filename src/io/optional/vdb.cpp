@@ -59,7 +59,7 @@ class BytesBuf : public std::streambuf {
   }
 
  private:
-  static constexpr uint64_t kMaxOverrun = uint64_t(64) << 20;
+  static constexpr uint64_t kMaxOverrun = uint64_t(16) << 20;
   char *begin_, *end_;
   uint64_t overrun_ = 0;
 };
@@ -98,6 +98,20 @@ openvdb::GridPtrVecPtr readGrids(std::span<const std::byte> bytes, const std::st
   return grids;
 }
 
+// The grid to read: the one named by --grid, else the first scalar float, double or int32 grid.
+const VdbGridEntry& chooseGrid(const VdbLayout& layout, const LoadContext& ctx) {
+  const std::string& want = ctx.options.gridName;
+  std::string names;
+  for (const VdbGridEntry& g : layout.grids) {
+    if (want.empty() ? isScalarVdbGrid(g) : g.name == want) return g;
+    names += (names.empty() ? "" : ", ") + g.name;
+  }
+  throwBadInput(
+      ctx.path, "grid",
+      want.empty() ? "a scalar float, double or int32 grid" : "a grid named '" + want + "'",
+      names.empty() ? "no grids" : "grids " + names);
+}
+
 // Densifies grid over bbox into an x-fastest float buffer (OpenVDB's LayoutXYZ).
 template <class GridT>
 void densify(const GridT& grid, const openvdb::CoordBBox& bbox, float* out) {
@@ -111,26 +125,19 @@ Volume readVdb(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx) 
   const std::string& path = ctx.path;
   static std::once_flag init;
   std::call_once(init, [] { openvdb::initialize(); });
-  // The file's bytes (read, not mapped), their layout checked, then parsed by io::Stream over
-  // them (io::File would return grids with missing voxel buffers for a truncated file).
-  checkVdbLayout(file->bytes(), path);
-  const openvdb::GridPtrVecPtr grids = readGrids(file->bytes(), path);
-  openvdb::GridBase::Ptr base;
-  std::string names;
-  for (const auto& g : *grids) {
-    const std::string n = g->getName();
-    if (!names.empty()) names += ", ";
-    names += n;
-    const bool scalar = g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>() ||
-                        g->isType<openvdb::Int32Grid>();
-    if (ctx.options.gridName.empty() ? (!base && scalar) : n == ctx.options.gridName) base = g;
+  // The file's bytes (read, not mapped), their layout checked (the chosen grid through to its
+  // last leaf), then that grid alone parsed by io::Stream over them (io::File would map the file
+  // and return grids with missing voxel buffers for a truncated one).
+  const VdbLayout layout = readVdbLayout(file->bytes(), path);
+  const VdbGridEntry& entry = chooseGrid(layout, ctx);
+  checkVdbGrid(file->bytes(), entry, path);
+  const std::string one = vdbWithOneGrid(file->bytes(), layout, entry);
+  const openvdb::GridPtrVecPtr grids =
+      readGrids(std::as_bytes(std::span(one.data(), one.size())), path);
+  if (grids->size() != 1) {
+    throwBadInput(path, "grid " + entry.name, "one grid read", std::to_string(grids->size()));
   }
-  if (!base) {
-    throwBadInput(path, "grid",
-                  ctx.options.gridName.empty() ? "a scalar float, double or int32 grid"
-                                               : "a grid named '" + ctx.options.gridName + "'",
-                  names.empty() ? "no grids" : "grids " + names);
-  }
+  const openvdb::GridBase::Ptr base = grids->front();
   if (!base->isType<openvdb::FloatGrid>() && !base->isType<openvdb::DoubleGrid>() &&
       !base->isType<openvdb::Int32Grid>()) {
     throwBadInput(path, "grid " + base->getName(), "a scalar float, double or int32 grid",
