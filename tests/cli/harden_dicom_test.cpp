@@ -59,10 +59,13 @@ TEST(HardenDicom, RoundedSlicePositionsLoadWithTheMeanStepAndANote) {
   VOLCAST_REQUIRE_FORMAT("dicom");
   TempDir dir;
   auto rng = harden::seededRng();
-  const double step = 1.0 + double(rng() % 1000) / 1000.0;  // 1 .. 2 mm, rounded to 0.1 mm
-  std::vector<double> zs;
-  for (int i = 0; i < 8; ++i)
-    zs.push_back(std::round(10.0 * (5.0 + step * i)) / 10.0);
+  std::vector<double> zs;  // 8 slices 1 .. 2 mm apart, positions rounded to 0.1 mm: uneven steps
+  for (double step = 1.0 + double(rng() % 1000) / 1000.0;; step += 0.0137) {
+    zs.clear();
+    for (int i = 0; i < 8; ++i)
+      zs.push_back(std::round(10.0 * (5.0 + step * i)) / 10.0);
+    if (std::fabs((zs[1] - zs[0]) - (zs[7] - zs[0]) / 7.0) > 1e-3) break;  // rounding shows
+  }
   writeSeries(dir, zs);
   const auto r = harden::volcast({"info", "--json", dir.path().string()}, dir);
   ASSERT_EQ(r.code, 0) << describe(r);
