@@ -31,15 +31,16 @@ struct Guarded {
 };
 Guarded gSlots[kSlots];
 struct sigaction gPrevious {};
+uintptr_t gPageSize = 4096;  // read once at install: sysconf is no call for a signal handler
 
 extern "C" void onSigbus(int sig, siginfo_t* info, void* context) {
   const auto addr = reinterpret_cast<uintptr_t>(info->si_addr);
   for (Guarded& g : gSlots) {
     if (g.state.load(std::memory_order_acquire) != kActive) continue;
     if (addr < g.base || addr >= g.base + g.size) continue;
-    const uintptr_t page = uintptr_t(::sysconf(_SC_PAGESIZE));
-    const uintptr_t from = addr & ~(page - 1);
+    const uintptr_t from = addr & ~(gPageSize - 1);
     // The rest of the mapping reads as zeros from now on: one fault per mapping, not per page.
+    // (mmap is a plain system call on Linux, safe here though POSIX does not list it.)
     void* p = ::mmap(reinterpret_cast<void*>(from), g.base + g.size - from, PROT_READ,
                      MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1, 0);
     if (p != MAP_FAILED) {
@@ -60,6 +61,7 @@ extern "C" void onSigbus(int sig, siginfo_t* info, void* context) {
 }
 
 void install() {
+  gPageSize = uintptr_t(::sysconf(_SC_PAGESIZE));
   struct sigaction sa {};
   sa.sa_sigaction = onSigbus;
   sa.sa_flags = SA_SIGINFO;

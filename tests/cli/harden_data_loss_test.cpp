@@ -4,13 +4,8 @@
 #include "harden_support.h"
 #include "test_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
-namespace fs = std::filesystem;
 
 void expectRefusedAndIntact(const harden::Run& r, const std::string& input,
                             const std::string& before, const std::string& outputName) {
@@ -87,4 +82,4 @@ TEST(HardenDataLoss, ATransferFunctionFileIsAnInputToo) {
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

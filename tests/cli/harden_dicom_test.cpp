@@ -10,13 +10,8 @@
 #include "io/zip_archive.h"
 #include "test_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
-namespace fs = std::filesystem;
 
 // The first slice of vtk-data's DICOM_Stack (Explicit VR little endian, uncompressed).
 std::string stackSlice() {
@@ -158,4 +153,4 @@ TEST(HardenDicom, AZipBombIsRefusedBeforeItIsExpanded) {
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

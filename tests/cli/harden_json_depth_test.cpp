@@ -2,12 +2,8 @@
 // vtk.js index.json is exit 2 naming the file, not a stack overflow.
 #include "harden_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
 
 std::string nested(std::size_t levels, char open = '[') {
   return std::string(levels, open);
@@ -55,4 +51,4 @@ TEST(HardenJsonDepth, DeeplyNestedSidecarAndIndexJsonAreExit2) {
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

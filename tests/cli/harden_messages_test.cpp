@@ -6,13 +6,8 @@
 
 #include "harden_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
-namespace fs = std::filesystem;
 
 std::string floats(const std::vector<float>& v) {
   return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
@@ -96,4 +91,4 @@ TEST(HardenMessages, ParseErrorsCarryThePrefix) {
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

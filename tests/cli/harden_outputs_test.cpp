@@ -3,13 +3,8 @@
 // the volume is loaded or rendered.
 #include "harden_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
-namespace fs = std::filesystem;
 
 const std::vector<std::string> kRender = {"render", "--demo-size", "16", "--size", "8"};
 
@@ -70,4 +65,4 @@ TEST(HardenOutputs, EveryOutputIsCheckedBeforeRendering) {
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

@@ -6,13 +6,8 @@
 #include "harden_support.h"
 #include "test_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
-namespace fs = std::filesystem;
 
 TEST(HardenPartialFiles, AFailingNrrdWriteLeavesNothingAndKeepsTheOldFile) {
   VOLCAST_REQUIRE_DATASET(src, "vtk-data/ironProt.vtk");
@@ -95,4 +90,4 @@ TEST(HardenPartialFiles, ASuccessfulWriteKeepsThePermissionsOfTheFileItReplaces)
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

@@ -7,13 +7,8 @@
 
 #include "harden_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
-namespace fs = std::filesystem;
 
 // Whether process pid has path memory-mapped (it is past mapping the volume).
 bool maps(pid_t pid, const std::string& path) {
@@ -69,4 +64,4 @@ TEST(HardenShrinkingInput, TruncatedWhileRenderingWithMmapIsExit2NamingTheFile) 
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

@@ -26,6 +26,7 @@
 
 namespace volcast::harden {
 
+namespace fs = std::filesystem;
 using iotest::TempDir;
 
 struct Run {

@@ -5,13 +5,8 @@
 
 #include "harden_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
-namespace fs = std::filesystem;
 
 // Generous for a refusal, far too little for reading /dev/zero until memory runs out.
 harden::RunLimits bounded() {
@@ -76,4 +71,4 @@ TEST(HardenUnboundedReads, FifosNeverBlock) {
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

@@ -3,12 +3,8 @@
 // reader; NaN or Inf in any numeric option, or a negative count, is a usage error (exit 1).
 #include "harden_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::contains;
-using harden::describe;
-using harden::TempDir;
 
 void expectSpacingRefused(const harden::Run& r, const std::string& file, const std::string& field) {
   EXPECT_EQ(r.code, 2) << describe(r);
@@ -128,4 +124,4 @@ TEST(HardenValues, NanInfAndNegativeNumbersAreUsageErrors) {
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden

@@ -4,11 +4,8 @@
 #include "harden_support.h"
 #include "test_support.h"
 
-namespace volcast {
+namespace volcast::harden {
 namespace {
-
-using harden::describe;
-using harden::TempDir;
 
 harden::RunLimits bounded() {
   harden::RunLimits l;
@@ -27,35 +24,39 @@ void expectBounded(const harden::Run& r, bool mayLoad) {
   EXPECT_LT(r.maxRssKb, 400 * 1024) << describe(r);
 }
 
-TEST(HardenVdb, TruncatedFilesAreRefusedWithBoundedMemory) {
-  VOLCAST_REQUIRE_DATASET(smoke, "openvdb-js/smoke.vdb");
-  VOLCAST_REQUIRE_FORMAT("vdb");
-  TempDir dir;
-  auto rng = harden::seededRng();
-  const std::string bytes = harden::slurp(smoke);
+class HardenVdb : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    VOLCAST_REQUIRE_DATASET(smoke, "openvdb-js/smoke.vdb");
+    VOLCAST_REQUIRE_FORMAT("vdb");
+    bytes_ = slurp(smoke);
+  }
+  // `volcast info` on content written as a .vdb file.
+  Run info(const std::string& content) {
+    iotest::writeBytes(dir_.file("t.vdb"), content);
+    return volcast({"info", dir_.file("t.vdb")}, dir_, bounded());
+  }
+  TempDir dir_;
+  std::mt19937_64 rng_ = seededRng();
+  std::string bytes_;  // smoke.vdb
+};
+
+TEST_F(HardenVdb, TruncatedFilesAreRefusedWithBoundedMemory) {
   for (const std::size_t n :
-       {std::size_t(300), std::size_t(64 + rng() % 1000), std::size_t(rng() % bytes.size())}) {
+       {std::size_t(300), std::size_t(64 + rng_() % 1000), std::size_t(rng_() % bytes_.size())}) {
     SCOPED_TRACE(n);
-    iotest::writeBytes(dir.file("t.vdb"), bytes.substr(0, n));
-    expectBounded(harden::volcast({"info", dir.file("t.vdb")}, dir, bounded()), false);
+    expectBounded(info(bytes_.substr(0, n)), false);
   }
 }
 
-TEST(HardenVdb, RandomBytesAfterAValidHeaderStayBounded) {
-  VOLCAST_REQUIRE_DATASET(smoke, "openvdb-js/smoke.vdb");
-  VOLCAST_REQUIRE_FORMAT("vdb");
-  TempDir dir;
-  auto rng = harden::seededRng();
-  const std::string bytes = harden::slurp(smoke);
+TEST_F(HardenVdb, RandomBytesAfterAValidHeaderStayBounded) {
   for (int trial = 0; trial < 4; ++trial) {
     // Keep the header and some of the metadata, grid descriptor or tree; the rest is noise.
-    const std::size_t keep = 64 + rng() % (trial < 2 ? 1024 : 65536);
+    const std::size_t keep = 64 + rng_() % (trial < 2 ? 1024 : 65536);
     SCOPED_TRACE(keep);
-    iotest::writeBytes(dir.file("r.vdb"),
-                       bytes.substr(0, keep) + harden::randomBytes(rng, bytes.size() - keep));
-    expectBounded(harden::volcast({"info", dir.file("r.vdb")}, dir, bounded()), true);
+    expectBounded(info(bytes_.substr(0, keep) + randomBytes(rng_, bytes_.size() - keep)), true);
   }
 }
 
 }  // namespace
-}  // namespace volcast
+}  // namespace volcast::harden
