@@ -32,7 +32,7 @@ class HardenVdb : public ::testing::Test {
     bytes_ = slurp(smoke);
   }
   // `volcast info` on content written as a .vdb file.
-  Run info(const std::string& content) {
+  harden::Run info(const std::string& content) {
     iotest::writeBytes(dir_.file("t.vdb"), content);
     return volcast({"info", dir_.file("t.vdb")}, dir_, bounded());
   }

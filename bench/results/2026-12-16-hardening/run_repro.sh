@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The issue-18 cases that cost memory, time or data, run through two builds of the CLI (BEFORE,
 # AFTER) with the peak memory and time of each; writes repro.md here. Each case is limited (60 s,
-# 6 GiB of address space) so that the unfixed build cannot take the machine down.
+# 4 GiB of address space) so that the unfixed build cannot take the machine down.
 #   BEFORE=/path/to/old/volcast AFTER=build/ci/bin/volcast bash bench/results/2026-12-16-hardening/run_repro.sh
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../../.."
@@ -20,11 +20,12 @@ run() {
   rm -rf "$dir" && mkdir -p "$dir" && cd "$dir" || return
   setup_case
   /usr/bin/time -f "%x %M %e" -o time.txt bash -c \
-    'ulimit -v 6291456; exec timeout -s KILL 60 "$@"' _ "${cmd[@]}" >out.txt 2>err.txt
-  read -r code rss secs <time.txt
+    'ulimit -v 4194304; exec timeout -s KILL 60 "$@"' _ "${cmd[@]}" >out.txt 2>err.txt
+  read -r code rss secs < <(tail -n 1 time.txt)
+  grep -q "terminated by signal" time.txt && code="signal $(grep -o 'signal [0-9]*' time.txt | cut -d' ' -f2)"
   [ "$code" = 137 ] && code="killed at 60 s"
   [ "$code" = 124 ] && code="124 (TERM)"
-  [ "$code" = 135 ] && code="SIGBUS"
+  [ "$code" = 135 ] || [ "$code" = "signal 7" ] && code="SIGBUS"
   printf "%s, %s MB, %s s%s" "$code" "$((rss / 1024))" "$secs" "$(check_case)"
   cd "$work" || return
 }
@@ -48,8 +49,8 @@ row "convert X.mhd --encoding raw X.nhdr (the output's data file is the input's)
 
 setup_case() { :; }
 check_case() { ls -A | grep -q -v -E '^(out|err|time)\.txt$' && echo "; **left: $(ls -A | grep -v -E '^(out|err|time)\.txt$' | tr '\n' ' ')**" || echo "; nothing left"; }
-row "timeout -s TERM 2 convert heptane.nii.gz h.nrrd" \
-  timeout -s TERM 2 @BIN@ convert "$data/VolumeRenderingData/OpenSciVis/heptane.nii.gz" h.nrrd
+row "timeout -s TERM 1.6 convert heptane.nii.gz h.nrrd" \
+  timeout -s TERM 1.6 @BIN@ convert "$data/VolumeRenderingData/OpenSciVis/heptane.nii.gz" h.nrrd
 
 setup_case() { head -c $((96 * 96 * 96)) /dev/urandom >v.raw; (sleep 1; truncate -s 0 v.raw) & }
 check_case() { echo; }
