@@ -148,8 +148,8 @@ TEST(HardenDicom, AZipBombIsRefusedBeforeItIsExpanded) {
   const auto r = harden::volcast({"info", dir.file("bomb.zip")}, dir);
   EXPECT_EQ(r.code, 2) << describe(r);
   EXPECT_TRUE(contains(r.err, "bomb.zip")) << r.err;
-  EXPECT_LT(r.maxRssKb, 100 * 1024) << "expanded only a prefix";
-  EXPECT_LT(r.seconds, 3.0);
+  EXPECT_LT(r.maxRssKb, memoryBudgetKb(100 * 1024)) << "expanded only a prefix";
+  EXPECT_LT(r.seconds, kSanitized ? 10.0 : 3.0);
 }
 
 }  // namespace

@@ -38,8 +38,21 @@ struct Run {
   bool timedOut = false;
 };
 
+// Under AddressSanitizer (the sanitize preset builds the CLI and the tests alike) the address
+// space cannot be limited (ASan reserves terabytes of shadow) and memory use is higher.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// A peak-memory budget for the child: kb, or three times that under ASan.
+constexpr long memoryBudgetKb(long kb) {
+  return kSanitized ? 3 * kb : kb;
+}
+
 struct RunLimits {
-  uint64_t addressSpaceBytes = 0;  // RLIMIT_AS of the child (0: none)
+  uint64_t addressSpaceBytes = 0;  // RLIMIT_AS of the child (0: none; ignored under ASan)
   uint64_t fileSizeBytes = 0;      // RLIMIT_FSIZE, with SIGXFSZ ignored (writes fail: EFBIG)
   double timeoutSeconds = 120;     // then SIGKILL (timedOut)
 };
@@ -93,7 +106,7 @@ class Child {
     return n;
   }
   [[noreturn]] void exec(const std::vector<std::string>& args) {
-    if (limits_.addressSpaceBytes) {
+    if (limits_.addressSpaceBytes && !kSanitized) {
       const rlimit r{limits_.addressSpaceBytes, limits_.addressSpaceBytes};
       ::setrlimit(RLIMIT_AS, &r);
     }

@@ -21,7 +21,7 @@ void expectRefused(const harden::Run& r, const std::string& path, const std::str
   EXPECT_FALSE(r.timedOut);
   EXPECT_TRUE(contains(r.err, path)) << r.err;
   EXPECT_TRUE(contains(r.err, "expected a regular file, found " + what)) << r.err;
-  EXPECT_LT(r.maxRssKb, 512 * 1024) << "read no more than it needed";
+  EXPECT_LT(r.maxRssKb, memoryBudgetKb(512 * 1024)) << "read no more than it needed";
 }
 
 TEST(HardenUnboundedReads, DevicesAsAVolumeOrTfAreRefused) {

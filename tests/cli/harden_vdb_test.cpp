@@ -21,7 +21,7 @@ void expectBounded(const harden::Run& r, bool mayLoad) {
     EXPECT_EQ(r.code, 2) << describe(r);
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one message:\n" << r.err;
   }
-  EXPECT_LT(r.maxRssKb, 400 * 1024) << describe(r);
+  EXPECT_LT(r.maxRssKb, memoryBudgetKb(400 * 1024)) << describe(r);
 }
 
 class HardenVdb : public ::testing::Test {
