@@ -1,18 +1,22 @@
 // Issue 18, item 4: deeply nested JSON (100 000 levels of '[') in a TF file, a raw sidecar or a
-// vtk.js index.json is exit 2 naming the file, not a stack overflow.
+// vtk.js index.json is exit 2 naming the file, not a stack overflow. Balanced nesting is the
+// dangerous kind: it parses, and then a recursive dump (of the offending "points" for the
+// message) overflowed the stack (SIGSEGV before the fix).
 #include "harden_support.h"
 
 namespace volcast::harden {
 namespace {
 
-std::string nested(std::size_t levels, char open = '[') {
-  return std::string(levels, open);
+// levels of open brackets, closed again when balanced.
+std::string nested(std::size_t levels, char open = '[', bool balanced = true) {
+  return std::string(levels, open) + std::string(balanced ? levels : 0, open == '[' ? ']' : '}');
 }
 
 TEST(HardenJsonDepth, DeeplyNestedTfIsExit2) {
   TempDir dir;
   for (const std::string& text :
-       {nested(100000), "{\"points\": " + nested(100000), "{\"a\":" + nested(100000, '{')}) {
+       {"{\"points\": " + nested(100000) + "}", nested(100000), nested(100000, '[', false),
+        "{\"a\":" + nested(100000, '{', false)}) {
     iotest::writeBytes(dir.file("deep.json"), text);
     const auto r = harden::volcast({"render", "--demo-size", "16", "--size", "8", "--tf",
                                     dir.file("deep.json"), "-o", dir.file("x.png")},

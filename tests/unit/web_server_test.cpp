@@ -257,9 +257,9 @@ TEST(WebServer, DeeplyNestedMessagesGetAnErrorAndTheSessionGoesOn) {
   RunningServer server;
   WsClient c(server);
   EXPECT_EQ(c.nextText()["type"], "hello");
-  const std::string deep(60000, '[');
+  const std::string deep(60000, '['), balanced = std::string(30000, '[') + std::string(30000, ']');
   for (const std::string& bad : {deep, R"({"type":"update","tf":)" + deep,
-                                 R"({"type":"update","tf":{"points":)" + deep + "}}"}) {
+                                 R"({"type":"update","tf":{"points":)" + balanced + "}}"}) {
     c.sendText(bad);
     const json e = c.nextText();
     EXPECT_EQ(e["type"], "error");

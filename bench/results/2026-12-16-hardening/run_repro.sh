@@ -57,7 +57,7 @@ check_case() { echo; }
 row "render v.raw --step 0.05, truncated to 0 bytes after 1 s" \
   render v.raw --dims 96,96,96 --type u8 --step 0.05 --size 192 --ess none -o a.png
 
-setup_case() { head -c 100000 /dev/zero | tr '\0' '[' >deep.json; }
+setup_case() { python3 -c "open('deep.json', 'w').write('{\"points\": ' + '[' * 100000 + ']' * 100000 + '}')"; }
 row "render --tf deep.json (100 000 levels of '[')" render --demo-size 32 --size 32 --tf deep.json -o a.png
 
 setup_case() { :; }
