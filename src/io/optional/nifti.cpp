@@ -74,6 +74,7 @@ struct CheckedHeader {
   int version;  // 1 or 2 (Analyze 7.5 counts as 1 without a magic)
   bool swap;
   int64_t dims[8];
+  double pixdim[8];  // as stored (nifticlib quietly turns 0 and Inf into 1)
   StoredType stored;
   int64_t voxOffset;
 };
@@ -115,6 +116,8 @@ CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::stri
     for (int i = 0; i < 8; ++i)
       c.dims[i] = get<int16_t>(h, 40 + 2 * i, c.swap);
     dt = get<int16_t>(h, 70, c.swap);
+    for (int i = 0; i < 8; ++i)
+      c.pixdim[i] = get<float>(h, 76 + 4 * i, c.swap);
     const float off = get<float>(h, 108, c.swap);
     if (!std::isfinite(off) || off < 0 || off > 1e12f) {
       throwBadInput(file, "vox_offset", "a byte offset >= 0", std::to_string(off));
@@ -124,6 +127,8 @@ CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::stri
     for (int i = 0; i < 8; ++i)
       c.dims[i] = get<int64_t>(h, 16 + 8 * i, c.swap);
     dt = get<int16_t>(h, 12, c.swap);
+    for (int i = 0; i < 8; ++i)
+      c.pixdim[i] = get<double>(h, 104 + 8 * i, c.swap);
     c.voxOffset = get<int64_t>(h, 168, c.swap);
     if (c.voxOffset < 0)
       throwBadInput(file, "vox_offset", "a byte offset >= 0", std::to_string(c.voxOffset));
@@ -222,6 +227,7 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
                       "axis " + std::to_string(a) + " of length " + std::to_string(len));
       }
       g.spacing[a] = len;
+      g.spacingField = nim->sform_code > 0 ? "srow" : "quatern/pixdim";
       for (int r = 0; r < 3; ++r)
         ras[r * 3 + a] /= len;
     }
@@ -229,9 +235,10 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     g.origin = flipXY(origin);
   } else {
     for (int a = 0; a < 3; ++a) {
-      const double p = nim->pixdim[a + 1];
-      g.spacing[a] = std::isfinite(p) && p > 0 ? p : 1.0;
+      // As stored (checked with every reader's spacing); an axis the file lacks (2D) is 1.
+      g.spacing[a] = a < c2.dims[0] ? c2.pixdim[a + 1] : 1.0;
     }
+    g.spacingField = "pixdim";
     ctx.note("no qform or sform (Analyze-style): axes taken as they are, spacing from pixdim");
   }
   if (std::isfinite(nim->scl_slope) && nim->scl_slope != 0 && std::isfinite(nim->scl_inter)) {
@@ -256,7 +263,7 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     }
     if (chosen.empty())
       throwBadInput(file, "image file", "a " + img + ".img next to the header", "none");
-    dataFile = MappedFile::open(chosen);
+    dataFile = ctx.open(chosen, "image file");
     const auto db = dataFile->bytes();
     dataGz = db.size() >= 2 && db[0] == std::byte{0x1f} && db[1] == std::byte{0x8b};
   } else if (c2.voxOffset < (c2.version == 1 ? 348 : 540)) {
@@ -292,7 +299,6 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     }
   }
   VolumeBuilder b(spec, ctx);
-  dataFile->adviseSequential();
   dataReader->skip(skip, dataFile->name(), "vox_offset");
   Progress progress = ctx.progress(db.size());
   pumpVoxels(*dataReader, b.writer(), need, dataFile->name(), dataGz ? "gzip data" : "data",

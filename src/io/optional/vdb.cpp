@@ -6,9 +6,14 @@
 #include <openvdb/tools/Dense.h>
 
 #include <cmath>
-#include <fstream>
+#include <iostream>
+#include <istream>
 #include <mutex>
+#include <span>
+#include <sstream>
+#include <streambuf>
 
+#include "io/optional/vdb_layout.h"
 #include "io/readers.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
@@ -16,6 +21,96 @@
 namespace volcast::io {
 
 namespace {
+
+// The file's bytes as an istream for OpenVDB. Past the end it reads zeros (and says so after):
+// OpenVDB does not look at a failed stream, so a read that failed would leave it counting with
+// uninitialised values, and one that throws would leak the node being read (OpenVDB 10 inserts
+// a child only once it is complete). Zeros end every count; the bytes it can allocate for stay
+// bounded by what the file holds.
+class BytesBuf : public std::streambuf {
+ public:
+  explicit BytesBuf(std::span<const std::byte> b)
+      : begin_(const_cast<char*>(reinterpret_cast<const char*>(b.data()))),
+        end_(begin_ + b.size()) {
+    setg(begin_, begin_, end_);
+  }
+  bool overran() const noexcept { return overrun_ > 0; }
+
+ protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    if (overrun_ >= kMaxOverrun) return traits_type::eof();
+    static char zeros[1 << 16];
+    overrun_ += sizeof zeros;
+    setg(zeros, zeros, zeros + sizeof zeros);
+    return 0;
+  }
+  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
+    const off_type size = end_ - begin_;
+    const off_type here =
+        overran() ? size + off_type(overrun_) - (egptr() - gptr()) : gptr() - begin_;
+    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? here : size;
+    return seekpos(pos_type(base + off), std::ios_base::in);
+  }
+  pos_type seekpos(pos_type pos, std::ios_base::openmode) override {
+    if (pos < 0 || pos > end_ - begin_) return pos_type(off_type(-1));
+    setg(begin_, begin_ + off_type(pos), end_);
+    return pos;
+  }
+
+ private:
+  static constexpr uint64_t kMaxOverrun = uint64_t(16) << 20;
+  char *begin_, *end_;
+  uint64_t overrun_ = 0;
+};
+
+// OpenVDB's warnings about a corrupt file go to std::cerr; while it reads they are kept out of
+// the user's way (the error, if any, is ours).
+class QuietCerr {
+ public:
+  QuietCerr() : old_(std::cerr.rdbuf(sink_.rdbuf())) {}
+  ~QuietCerr() { std::cerr.rdbuf(old_); }
+  QuietCerr(const QuietCerr&) = delete;
+  QuietCerr& operator=(const QuietCerr&) = delete;
+
+ private:
+  std::ostringstream sink_;
+  std::streambuf* old_;
+};
+
+openvdb::GridPtrVecPtr readGrids(std::span<const std::byte> bytes, const std::string& path) {
+  const QuietCerr quiet;
+  BytesBuf buf(bytes);
+  std::istream in(&buf);
+  openvdb::GridPtrVecPtr grids;
+  try {
+    openvdb::io::Stream stream(in, /*delayLoad=*/false);
+    grids = stream.getGrids();
+  } catch (const openvdb::Exception& e) {
+    throwBadInput(path, "VDB data", "a readable OpenVDB file", e.what());
+  } catch (const std::bad_alloc&) {
+    throwBadInput(path, "VDB data", "sizes the file can hold",
+                  "one too large to allocate (a corrupt size field)");
+  }
+  if (buf.overran() || !in) {
+    throwBadInput(path, "VDB data", "complete grids", "the file ending early (truncated)");
+  }
+  return grids;
+}
+
+// The grid to read: the one named by --grid, else the first scalar float, double or int32 grid.
+const VdbGridEntry& chooseGrid(const VdbLayout& layout, const LoadContext& ctx) {
+  const std::string& want = ctx.options.gridName;
+  std::string names;
+  for (const VdbGridEntry& g : layout.grids) {
+    if (want.empty() ? isScalarVdbGrid(g) : g.name == want) return g;
+    names += (names.empty() ? "" : ", ") + g.name;
+  }
+  throwBadInput(
+      ctx.path, "grid",
+      want.empty() ? "a scalar float, double or int32 grid" : "a grid named '" + want + "'",
+      names.empty() ? "no grids" : "grids " + names);
+}
 
 // Densifies grid over bbox into an x-fastest float buffer (OpenVDB's LayoutXYZ).
 template <class GridT>
@@ -26,39 +121,23 @@ void densify(const GridT& grid, const openvdb::CoordBBox& bbox, float* out) {
 
 }  // namespace
 
-Volume readVdb(const std::string& path, const LoadContext& ctx) {
+Volume readVdb(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx) {
+  const std::string& path = ctx.path;
   static std::once_flag init;
   std::call_once(init, [] { openvdb::initialize(); });
-  // io::Stream over our own ifstream: a truncated file leaves the stream failed, which
-  // io::File would not tell (it returns grids with missing voxel buffers).
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throwBadInput(path, "file", "a readable file", "cannot open");
-  openvdb::GridPtrVecPtr grids;
-  try {
-    openvdb::io::Stream stream(in, /*delayLoad=*/false);
-    grids = stream.getGrids();
-  } catch (const openvdb::Exception& e) {
-    throwBadInput(path, "VDB data", "a readable OpenVDB file", e.what());
+  // The file's bytes (read, not mapped), their layout checked (the chosen grid through to its
+  // last leaf), then that grid alone parsed by io::Stream over them (io::File would map the file
+  // and return grids with missing voxel buffers for a truncated one).
+  const VdbLayout layout = readVdbLayout(file->bytes(), path);
+  const VdbGridEntry& entry = chooseGrid(layout, ctx);
+  checkVdbGrid(file->bytes(), entry, path);
+  const std::string one = vdbWithOneGrid(file->bytes(), layout, entry);
+  const openvdb::GridPtrVecPtr grids =
+      readGrids(std::as_bytes(std::span(one.data(), one.size())), path);
+  if (grids->size() != 1) {
+    throwBadInput(path, "grid " + entry.name, "one grid read", std::to_string(grids->size()));
   }
-  if (!in) {
-    throwBadInput(path, "VDB data", "complete grids", "the file ending early (truncated)");
-  }
-  openvdb::GridBase::Ptr base;
-  std::string names;
-  for (const auto& g : *grids) {
-    const std::string n = g->getName();
-    if (!names.empty()) names += ", ";
-    names += n;
-    const bool scalar = g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>() ||
-                        g->isType<openvdb::Int32Grid>();
-    if (ctx.options.gridName.empty() ? (!base && scalar) : n == ctx.options.gridName) base = g;
-  }
-  if (!base) {
-    throwBadInput(path, "grid",
-                  ctx.options.gridName.empty() ? "a scalar float, double or int32 grid"
-                                               : "a grid named '" + ctx.options.gridName + "'",
-                  names.empty() ? "no grids" : "grids " + names);
-  }
+  const openvdb::GridBase::Ptr base = grids->front();
   if (!base->isType<openvdb::FloatGrid>() && !base->isType<openvdb::DoubleGrid>() &&
       !base->isType<openvdb::Int32Grid>()) {
     throwBadInput(path, "grid " + base->getName(), "a scalar float, double or int32 grid",
@@ -94,6 +173,7 @@ Volume readVdb(const std::string& path, const LoadContext& ctx) {
     for (int r = 0; r < 3; ++r)
       g.direction[r * 3 + a] = g.spacing[a] > 0 ? v[r] / g.spacing[a] : (r == a ? 1 : 0);
   }
+  g.spacingField = "transform (voxel size)";
   spec.maxDecodedBytes = dense * 4;  // bounded above by the active-voxel check
   if (!base->isType<openvdb::FloatGrid>()) {
     ctx.note("grid " + base->getName() + " (" + base->valueType() + ") converted to f32");
