@@ -3,6 +3,7 @@ foreach(src ${VOLCAST_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(bench_${name} ${src})
   set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  target_include_directories(bench_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(bench_${name} PRIVATE volcast::volcast volcast_testing
                         nlohmann_json::nlohmann_json volcast_warnings)
 endforeach()

@@ -10,6 +10,8 @@ if(NOT TARGET CLI11::CLI11)
   target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
 endif()
 find_package(Threads REQUIRED)
+# Google Highway (Debian libhwy-dev): the CPU fast path's portable SIMD with runtime dispatch.
+find_package(hwy REQUIRED)
 
 if(VOLCAST_BUILD_TESTS)
   if(VOLCAST_GTEST_SOURCE_DIR)

@@ -23,10 +23,16 @@ file(GLOB VOLCAST_ACCEL_SOURCES CONFIGURE_DEPENDS accel/*.cpp)
 add_library(volcast_accel STATIC ${VOLCAST_ACCEL_SOURCES})
 target_link_libraries(volcast_accel PUBLIC volcast_model volcast_core PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
 
-# cpu: the reference renderer.
+# cpu: the reference renderer and the fast path (Highway SIMD, runtime dispatch). No FMA
+# contraction: the fast path repeats the reference's float operations in the same order, and the
+# reference must not fuse them differently on targets with FMA.
 file(GLOB VOLCAST_CPU_SOURCES CONFIGURE_DEPENDS cpu/*.cpp)
 add_library(volcast_cpu STATIC ${VOLCAST_CPU_SOURCES})
-target_link_libraries(volcast_cpu PUBLIC volcast_model volcast_core PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
+target_link_libraries(volcast_cpu PUBLIC volcast_model volcast_core volcast_accel hwy::hwy
+                      PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
+target_compile_options(volcast_cpu PRIVATE -ffp-contract=off)
+# SSSE3-only CPUs (no SSE4.1) take the portable emulation; one target less to compile.
+target_compile_definitions(volcast_cpu PRIVATE HWY_DISABLED_TARGETS=HWY_SSSE3)
 
 # cuda: the only folder that includes CUDA headers. Built when nvcc was found (VOLCAST_HAVE_CUDA)
 # and the folder has sources; until then a CUDA machine still builds the CPU product.

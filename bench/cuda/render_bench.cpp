@@ -23,6 +23,7 @@
 #include "texture_ceiling.h"
 #include "volcast/camera.h"
 #include "volcast/transfer_function.h"
+#include "volcast_testing/peer_workload.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast::bench {
@@ -104,26 +105,6 @@ const char* tableName(cuda::TablePath t) {
   return t == cuda::TablePath::Shared ? "shared" : "texture";
 }
 
-// cuda-samples volumeRender's transfer function: 9 RGBA entries, entry i at (i + 0.5) / 9 of the
-// value range, linear between them, alpha x 0.05 per (one-voxel) sample.
-TransferFunction peerTransferFunction() {
-  const float rgba[9][4] = {{0, 0, 0, 0}, {1, 0, 0, 1},   {1, .5f, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1},
-                            {0, 1, 1, 1}, {0, 0, 1, 1}, {1, 0, 1, 1},   {0, 0, 0, 0}};
-  std::vector<ControlPoint> pts;
-  for (int i = 0; i < 9; ++i)
-    pts.push_back({(i + 0.5f) / 9, rgba[i][0], rgba[i][1], rgba[i][2], rgba[i][3] * 0.05f});
-  return TransferFunction(pts, std::make_pair(0.0f, 255.0f));
-}
-
-// The peer's view: eye on the -z axis at twice the box width from its centre, 53.13 deg fov.
-Camera peerCamera(const Volume& vol) {
-  const WorldBox b = worldBox(vol);
-  const std::array<float, 3> c{(b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2,
-                               (b.lo[2] + b.hi[2]) / 2};
-  const float width = b.hi[0] - b.lo[0];
-  return Camera::lookAt({c[0], c[1], c[2] - 2 * width}, c, {0, 1, 0}, 53.13f);
-}
-
 // Stage 1 on the host for the whole frame (the bench times stage 2 alone).
 struct HostLists {
   accel::Worklist w;
@@ -153,8 +134,8 @@ Result measure(cuda::FrameRenderer& r, const Volume& vol, const Config& c, const
   o.ess = c.ess;
   if (c.peer) o.terminationAlpha = 0.95f;
   const TransferFunction tf =
-      c.peer ? peerTransferFunction() : TransferFunction::preset("ct-soft-bone");
-  const Camera cam = c.peer ? peerCamera(vol) : Camera::orbit(vol, 30, 20);
+      c.peer ? testing::peerTransferFunction() : TransferFunction::preset("ct-soft-bone");
+  const Camera cam = c.peer ? testing::peerCamera(vol) : Camera::orbit(vol, 30, 20);
   const core::FrameParams f = makeFrameParams(vol, cam, tf, o);
   const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
   std::unique_ptr<HostLists> lists;
@@ -199,8 +180,8 @@ void record(const Result& res, double ceil, const Args& a, nlohmann::json& out) 
       "  %-7s %4d^3 %4d^2 %-8s step %.1f tf %-7s tile %2dx%-2d k%d ess %-12s: %8.3f ms (min "
       "%.3f, p90 %.3f)  %7.1f Gsamples/s  %7.1f Gfetch/s  %5.1f%% / %5.1f%% of ceiling\n",
       c.group.c_str(), c.volume, c.image, c.shaded ? "shaded" : "unshaded", c.step,
-      tableName(c.table), c.tileW, c.tileH, c.k, std::string(toString(c.ess)).c_str(),
-      res.medianMs, res.minMs, res.p90Ms, gsps, gfps, ceil > 0 ? 100 * gsps / ceil : 0.0,
+      tableName(c.table), c.tileW, c.tileH, c.k, std::string(toString(c.ess)).c_str(), res.medianMs,
+      res.minMs, res.p90Ms, gsps, gfps, ceil > 0 ? 100 * gsps / ceil : 0.0,
       ceil > 0 ? 100 * gfps / ceil : 0.0);
   std::fflush(stdout);
   out["results"].push_back({{"group", c.group},
@@ -245,8 +226,10 @@ void measurePeer(cuda::FrameRenderer& r, const Args& a, nlohmann::json& out,
   for (double emptyBelow : {0.0, 0.35}) {
     const Volume vol = testing::gaussianField(n, emptyBelow);
     const double nz = fractionNonZero(vol);
-    std::printf("\npeer workload: gaussian field %d^3 u8, values < %.2f zeroed: %.1f%% of voxels non-zero\n",
-                n, emptyBelow, 100 * nz);
+    std::printf(
+        "\npeer workload: gaussian field %d^3 u8, values < %.2f zeroed: %.1f%% of voxels "
+        "non-zero\n",
+        n, emptyBelow, 100 * nz);
     out["peer_volumes"].push_back({{"empty_below", emptyBelow}, {"non_zero_fraction", nz}});
     cuda::VolumeUpload up;
     up.data = vol.data();

@@ -12,6 +12,9 @@ namespace volcast {
 enum class RenderMode { Dvr, Mip, Iso };
 // Empty-space skipping: none; the seed's corner-ray approximation; conservative (exact image).
 enum class EssMode { None, Corners, Conservative };
+// The CPU backend's stage 2: fast (SIMD ray packets over a padded copy of the volume, empty
+// leaves skipped per packet) or reference (the shared core's scalar march, pixel by pixel).
+enum class CpuPath { Fast, Reference };
 
 struct RenderOptions {
   int width = 512;
@@ -29,8 +32,9 @@ struct RenderOptions {
   EssMode ess = EssMode::None;
   int regionSize = 4;  // k: regions of k x k pixels share one segment list
   int tileWidth = 32, tileHeight = 4;
-  int threads = 0;       // CPU threads; 0 = all hardware threads
-  int tableSize = 1024;  // entries in the baked TF table
+  int threads = 0;                  // CPU threads; 0 = all hardware threads
+  CpuPath cpuPath = CpuPath::Fast;  // CPU backend only; within 1/255 of each other per channel
+  int tableSize = 1024;             // entries in the baked TF table
   // Axis-aligned clipping box in fractions of the sampled box per index axis (0 = the first
   // voxel centre, 1 = the last); only samples inside it are taken.
   std::array<float, 3> clipMin{0, 0, 0};
@@ -46,5 +50,7 @@ std::string_view toString(RenderMode m) noexcept;
 std::string_view toString(EssMode m) noexcept;
 std::optional<RenderMode> parseRenderMode(std::string_view s) noexcept;
 std::optional<EssMode> parseEssMode(std::string_view s) noexcept;
+std::string_view toString(CpuPath p) noexcept;
+std::optional<CpuPath> parseCpuPath(std::string_view s) noexcept;
 
 }  // namespace volcast

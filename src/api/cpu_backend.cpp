@@ -9,6 +9,7 @@
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
 #include "cpu/cpu_renderer.h"
+#include "cpu/fast_renderer.h"
 #include "model/frame_setup.h"
 #include "volcast/error.h"
 
@@ -36,6 +37,7 @@ class CpuRenderer final : public Renderer {
   void setVolume(std::shared_ptr<const Volume> volume) override {
     volume_ = std::move(volume);
     octree_ = accel::MinMaxOctree();
+    padded_ = cpu::PaddedVolume();
     ranges_.invalidate();
     if (volume_ && !volume_->empty()) octree_ = accel::MinMaxOctree::build(*volume_);
     builder_ = std::make_unique<accel::WorklistBuilder>(octree_);
@@ -48,11 +50,14 @@ class CpuRenderer final : public Renderer {
     const core::FrameParams frame = makeFrameParams(*volume_, camera, tf, options);
     const std::vector<core::Vec4> table = bakeTransferTable(tf, options);
     Image image(options.width, options.height);
+    const bool fast = options.cpuPath == CpuPath::Fast && cpu::PaddedVolume::fits(*volume_);
+    if (fast && padded_.empty()) padded_ = cpu::PaddedVolume::build(*volume_, options.threads);
     const auto s1 = std::chrono::steady_clock::now();
     accel::WorklistBuildStats built;
     core::WorklistView view;
-    const bool skip = options.ess != EssMode::None;
-    if (skip) {
+    const bool lists =
+        options.ess == EssMode::Corners || (options.ess == EssMode::Conservative && !fast);
+    if (lists) {
       accel::WorklistBuildOptions wo;
       wo.mode = options.ess;
       wo.threads = options.threads;
@@ -60,10 +65,29 @@ class CpuRenderer final : public Renderer {
                               frame.tiles.tileCount(), wo, worklist_);
       view = worklist_.view();
     }
+    // The fast path skips empty leaves as it marches (exact): conservative needs no lists.
+    const bool skip = fast && options.ess != EssMode::None;
+    if (skip) {
+      skipGrid_.build(octree_, ranges_.get(table, frame.march, octree_.finiteMagnitude()),
+                      frame.march.isoValue, options.threads);
+    }
     const auto s2 = std::chrono::steady_clock::now();
-    const cpu::CpuFrameResult r =
-        cpu::renderFrame(*volume_, frame, table.data(), int(table.size()), skip ? &view : nullptr,
-                         image.data(), options.threads);
+    cpu::CpuFrameResult r;
+    if (fast) {
+      cpu::FastFrame ff;
+      ff.volume = volume_.get();
+      ff.padded = &padded_;
+      ff.skip = skip ? &skipGrid_ : nullptr;
+      ff.frame = &frame;
+      ff.table = table.data();
+      ff.tableSize = int(table.size());
+      ff.worklist = lists ? &view : nullptr;
+      ff.threads = options.threads;
+      r = cpu::renderFrameFast(ff, image.data());
+    } else {
+      r = cpu::renderFrame(*volume_, frame, table.data(), int(table.size()),
+                           lists ? &view : nullptr, image.data(), options.threads);
+    }
     const auto end = std::chrono::steady_clock::now();
     if (stats) {
       stats->totalMs = Ms(end - start).count();
@@ -73,10 +97,21 @@ class CpuRenderer final : public Renderer {
       stats->rays = r.rays;
       // Estimated on each region's centre ray: the share of its length inside the volume that
       // the work lists leave out (independent of early termination; 0 without skipping).
-      stats->skippedFraction = skip ? built.skippedEstimate() : 0.0;
+      // The fast path counts the samples it skipped (their sum with those taken is the no-skip
+      // count, early termination included).
+      if (fast) {
+        const double all = double(r.samples + r.skipped);
+        stats->skippedFraction = all > 0 ? double(r.skipped) / all : 0.0;
+      } else {
+        stats->skippedFraction = lists ? built.skippedEstimate() : 0.0;
+      }
       stats->backend = "cpu";
       stats->device = deviceName();
       stats->threads = r.threads;
+      stats->cpuPath =
+          fast ? std::string("fast (") + cpu::packetKernel().target + ")"
+               : (options.cpuPath == CpuPath::Fast ? "reference (fast: padded volume over 2 GiB)"
+                                                   : "reference");
     }
     return image;
   }
@@ -93,6 +128,8 @@ class CpuRenderer final : public Renderer {
   std::unique_ptr<accel::WorklistBuilder> builder_;
   accel::OpacityRangeCache ranges_;
   accel::Worklist worklist_;
+  cpu::PaddedVolume padded_;  // the fast path's copy, built on its first frame
+  cpu::SkipGrid skipGrid_;
   mutable std::string device_;
 };
 

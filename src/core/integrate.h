@@ -73,6 +73,20 @@ VOLCAST_HDI float refineCrossing(const Sampler& s, const MarchParams& p, const R
   return 0.5f * (ta + tb);
 }
 
+// The isosurface hit between lattice samples ta (value va) and tb: refined by bisection, coloured
+// by the TF at the iso value, opaque, shaded at the refined point; ends the ray.
+template <class Sampler, class Classifier>
+VOLCAST_HDI void isoHit(const Sampler& s, const Classifier& classify, const MarchParams& p,
+                        const Ray& idxRay, Vec3 toEye, float ta, float va, float tb, RayState& st) {
+  const float th = refineCrossing(s, p, idxRay, ta, va, tb);
+  const Vec3 ph = pointAt(idxRay, th);
+  st.hitT = th;
+  Vec4 rgba = classify(normalizeScalar(p.isoValue, p.windowLo, p.windowInvWidth));
+  rgba.w = 1.0f;
+  st.acc = shadeSample(s, classify, p, rgba, ph, toEye);
+  st.done = 1;
+}
+
 // March the samples of [t0, t1] (already clipped to the ray's box interval). idxRay is the ray in
 // index space with the same parameter t as the world ray whose direction is worldDir.
 template <class Sampler, class Classifier>
@@ -103,13 +117,7 @@ VOLCAST_HDI void marchSegment(const Sampler& s, const Classifier& classify, cons
       st.maxValue = maxf(st.maxValue, v);
     } else {  // isosurface: first crossing between consecutive lattice samples
       if (st.prevK == k - 1 && (st.prevValue < p.isoValue) != (v < p.isoValue)) {
-        const float th = refineCrossing(s, p, idxRay, t - p.dt, st.prevValue, t);
-        const Vec3 ph = pointAt(idxRay, th);
-        st.hitT = th;
-        Vec4 rgba = classify(normalizeScalar(p.isoValue, p.windowLo, p.windowInvWidth));
-        rgba.w = 1.0f;
-        st.acc = shadeSample(s, classify, p, rgba, ph, toEye);
-        st.done = 1;
+        isoHit(s, classify, p, idxRay, toEye, t - p.dt, st.prevValue, t, st);
         break;
       }
       st.prevK = k;

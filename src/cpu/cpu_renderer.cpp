@@ -52,7 +52,7 @@ CpuFrameResult renderWith(const Sampler& sampler, const core::FrameParams& f,
       samples += tileSamples;
     }
   }
-  return CpuFrameResult{samples, uint64_t(g.imageWidth) * g.imageHeight, used};
+  return CpuFrameResult{samples, uint64_t(g.imageWidth) * g.imageHeight, 0, used};
 }
 
 }  // namespace

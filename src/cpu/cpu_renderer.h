@@ -11,6 +11,7 @@ namespace volcast::cpu {
 struct CpuFrameResult {
   uint64_t samples = 0;
   uint64_t rays = 0;
+  uint64_t skipped = 0;  // fast path: samples skipped in empty leaves (no-skip count = sum)
   int threads = 0;
 };
 

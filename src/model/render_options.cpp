@@ -92,4 +92,14 @@ std::optional<EssMode> parseEssMode(std::string_view s) noexcept {
   return std::nullopt;
 }
 
+std::string_view toString(CpuPath p) noexcept {
+  return p == CpuPath::Fast ? "fast" : "reference";
+}
+
+std::optional<CpuPath> parseCpuPath(std::string_view s) noexcept {
+  if (s == "fast") return CpuPath::Fast;
+  if (s == "reference") return CpuPath::Reference;
+  return std::nullopt;
+}
+
 }  // namespace volcast

@@ -11,6 +11,7 @@
 #include <functional>
 
 #include "test_support.h"
+#include "unit/cpu_fast_path_support.h"
 #include "volcast/io.h"
 #include "volcast/renderer.h"
 #include "volcast_testing/image_metrics.h"
@@ -47,12 +48,13 @@ std::vector<int> pngCodes(const Image& img) {
 
 struct GoldenScene {
   const char* name;
-  std::function<Image()> render;
+  std::function<Image(CpuPath)> render;
 };
 
 Image renderScene(std::shared_ptr<Volume> vol, const Camera& cam, const TransferFunction& tf,
-                  RenderOptions o) {
+                  RenderOptions o, CpuPath path) {
   o.width = o.height = 64;
+  o.cpuPath = path;
   auto r = Renderer::create(Backend::Cpu);
   r->setVolume(std::move(vol));
   return r->render(cam, tf, o, nullptr);
@@ -61,35 +63,36 @@ Image renderScene(std::shared_ptr<Volume> vol, const Camera& cam, const Transfer
 std::vector<GoldenScene> scenes() {
   return {
       {"phantom_dvr_shaded",
-       [] {
+       [](CpuPath path) {
          auto v = std::make_shared<Volume>(testing::sheppLogan(64));
          return renderScene(v, Camera::orbit(*v, 30, 20, 0.8f), TransferFunction::preset("phantom"),
-                            RenderOptions{});
+                            RenderOptions{}, path);
        }},
       {"marschner_lobb_dvr_unshaded",
-       [] {
+       [](CpuPath path) {
          auto v = std::make_shared<Volume>(testing::marschnerLobb(41));
          RenderOptions o;
          o.shading = false;
          o.background = {1, 1, 1, 1};
-         return renderScene(v, Camera::orbit(*v, 20, 35), TransferFunction::preset("cool-warm"), o);
+         return renderScene(v, Camera::orbit(*v, 20, 35), TransferFunction::preset("cool-warm"), o,
+                            path);
        }},
       {"sparse_blobs_mip",
-       [] {
+       [](CpuPath path) {
          auto v = std::make_shared<Volume>(testing::sparseBlobs(48, 8, 7));
          RenderOptions o;
          o.mode = RenderMode::Mip;
          const TransferFunction ramp({{0, 0, 0, 0, 1}, {1, 1, 1, 1, 1}});
-         return renderScene(v, Camera::orbit(*v, 30, 20, 0.8f), ramp, o);
+         return renderScene(v, Camera::orbit(*v, 30, 20, 0.8f), ramp, o, path);
        }},
       {"marschner_lobb_iso",
-       [] {
+       [](CpuPath path) {
          auto v = std::make_shared<Volume>(testing::marschnerLobb(41));
          RenderOptions o;
          o.mode = RenderMode::Iso;
          o.isoValue = 0.5f;
          return renderScene(v, Camera::orbit(*v, 40, 30, 0.75f),
-                            TransferFunction::preset("ct-bone"), o);
+                            TransferFunction::preset("ct-bone"), o, path);
        }},
   };
 }
@@ -98,7 +101,7 @@ class Golden : public ::testing::TestWithParam<int> {};
 
 TEST_P(Golden, MatchesTheStoredImage) {
   const GoldenScene scene = scenes()[size_t(GetParam())];
-  const Image actual = scene.render();
+  const Image actual = scene.render(CpuPath::Fast);  // the default path
   const std::string golden = std::string(VOLCAST_GOLDEN_DIR) + "/" + scene.name + ".png";
   const char* update = std::getenv("VOLCAST_UPDATE_GOLDEN");
   if (update && std::string(update) == "1") {
@@ -139,6 +142,17 @@ TEST_P(Golden, MatchesTheStoredImage) {
   }
   // The scene shows something: not one flat colour.
   EXPECT_GT(*std::max_element(a.begin(), a.end()) - *std::min_element(a.begin(), a.end()), 64);
+}
+
+// The fast path against the reference on each golden scene (cpu_fast_path_test.cpp: the rule).
+TEST_P(Golden, FastPathMatchesTheReference) {
+  const GoldenScene scene = scenes()[size_t(GetParam())];
+  const Image fast = scene.render(CpuPath::Fast), ref = scene.render(CpuPath::Reference);
+  double worst = 0;
+  for (size_t i = 0; i < fast.floatCount(); ++i)
+    worst = std::max(worst, std::fabs(double(fast.data()[i]) - double(ref.data()[i])));
+  EXPECT_LE(worst, 1.0 / 255.0) << scene.name;
+  RecordProperty("max_abs_diff", testing::formatDiff(worst));
 }
 
 INSTANTIATE_TEST_SUITE_P(Images, Golden, ::testing::Range(0, int(scenes().size())),

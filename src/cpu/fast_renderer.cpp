@@ -1,0 +1,181 @@
+#include "cpu/fast_renderer.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "volcast/error.h"
+
+namespace volcast::cpu {
+
+namespace {
+
+// Per lane: the reference's pixel ray (core::setupPixelRay) and what shading needs of it.
+void setupLane(const core::FrameParams& f, int x, int y, float delta, PacketRays& r, int j) {
+  const core::PixelRay p = core::setupPixelRay(f, x, y);
+  const core::Vec3 toEye = -p.world.dir;
+  const core::Vec3 toLight = f.march.headlight ? toEye : f.march.lightDir;
+  const core::Vec3 half = core::normalize(toEye + toLight);
+  r.ox[j] = p.index.origin.x;
+  r.oy[j] = p.index.origin.y;
+  r.oz[j] = p.index.origin.z;
+  r.dx[j] = p.index.dir.x;
+  r.dy[j] = p.index.dir.y;
+  r.dz[j] = p.index.dir.z;
+  r.ex[j] = toEye.x;
+  r.ey[j] = toEye.y;
+  r.ez[j] = toEye.z;
+  r.lx[j] = toLight.x;
+  r.ly[j] = toLight.y;
+  r.lz[j] = toLight.z;
+  r.hx[j] = half.x;
+  r.hy[j] = half.y;
+  r.hz[j] = half.z;
+  r.t0[j] = p.box.t0;
+  r.t1[j] = p.box.t1;
+  r.tBase[j] = p.tBase;
+  const float m = std::max(
+      {std::fabs(p.index.origin.x), std::fabs(p.index.origin.y), std::fabs(p.index.origin.z)});
+  r.delta[j] = delta + 1e-5f * m;
+  r.live[j] = core::isEmpty(p.box) ? 0 : 1;
+}
+
+void clearLanes(PacketRays& r, int from) {
+  for (int j = from; j < kMaxLanes; ++j) {
+    r.ox[j] = r.oy[j] = r.oz[j] = 0;
+    r.dx[j] = r.dy[j] = r.dz[j] = 1;
+    r.ex[j] = r.ey[j] = r.ez[j] = r.lx[j] = r.ly[j] = r.lz[j] = r.hx[j] = r.hy[j] = r.hz[j] = 0;
+    r.t0[j] = 1;
+    r.t1[j] = 0;
+    r.tBase[j] = 0;
+    r.delta[j] = 0;
+    r.live[j] = 0;
+  }
+}
+
+// The scalar end of a lane: the iso hit (refined and shaded on the reference sampler), then
+// core::finishRay, exactly as core::renderPixelFromSegments ends a pixel.
+template <class Sampler>
+core::Vec4 finishLane(const Sampler& s, const core::TableClassifier& classify,
+                      const core::FrameParams& f, const PacketRays& r, const PacketState& st,
+                      int j) {
+  core::RayState ray;
+  ray.acc = core::make4(st.r[j], st.g[j], st.b[j], st.a[j]);
+  ray.maxValue = st.maxValue[j];
+  ray.samples = unsigned(st.samples[j]);
+  if (st.crossed[j]) {
+    const core::Ray idx{core::make3(r.ox[j], r.oy[j], r.oz[j]),
+                        core::make3(r.dx[j], r.dy[j], r.dz[j])};
+    core::isoHit(s, classify, f.march, idx, core::make3(r.ex[j], r.ey[j], r.ez[j]), st.ta[j],
+                 st.va[j], st.tb[j], ray);
+  }
+  return core::finishRay(classify, f.march, ray, f.background);
+}
+
+template <class T>
+CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rgba) {
+  const core::FrameParams& f = *ff.frame;
+  const core::TileGeometry& g = f.tiles;
+  const core::DenseGrid<T> sampler{ff.volume->as<T>(), f.dims, sampleScale(ff.volume->type())};
+  const core::TableClassifier classify{ff.table, ff.tableSize};
+  const PacketKernel& kernel = packetKernel();
+  const int lanes = kernel.lanes;
+  const core::RaySegment whole{0.0f, 3.0e38f};
+  const float delta = 1e-3f + 1e-5f * float(std::max({f.dims.x, f.dims.y, f.dims.z}));
+  const core::WorklistView* wl = ff.worklist;
+  const int tiles = g.tileCount(), rpt = g.regionsPerTile();
+  const int threads = ff.threads > 0 ? ff.threads : omp_get_num_procs();
+  uint64_t samples = 0, skipped = 0;
+  int used = 1;
+#pragma omp parallel num_threads(threads) reduction(+ : samples, skipped)
+  {
+#pragma omp single
+    used = omp_get_num_threads();
+    PacketRays rays;
+    PacketState st;
+    int px[kMaxLanes], py[kMaxLanes];
+#pragma omp for schedule(dynamic, 1)
+    for (int tile = 0; tile < tiles; ++tile) {
+      for (int local = 0; local < rpt; ++local) {
+        const int region = tile * rpt + local;
+        const core::PixelRect p = g.regionPixels(region);
+        if (p.empty()) continue;
+        const core::RaySegment* segs = &whole;
+        int count = 1;
+        if (wl) {
+          const int r = region - wl->firstRegion;
+          segs = wl->segments + wl->regionBegin[r];
+          count = int(wl->regionBegin[r + 1] - wl->regionBegin[r]);
+        }
+        const int w = p.x1 - p.x0, n = w * (p.y1 - p.y0);
+        for (int first = 0; first < n; first += lanes) {
+          const int m = std::min(lanes, n - first);
+          for (int j = 0; j < m; ++j) {
+            px[j] = p.x0 + (first + j) % w;
+            py[j] = p.y0 + (first + j) / w;
+            setupLane(f, px[j], py[j], delta, rays, j);
+          }
+          clearLanes(rays, m);
+          kernel.march(in, rays, segs, count, st);
+          for (int j = 0; j < m; ++j) {
+            const core::Vec4 c = finishLane(sampler, classify, f, rays, st, j);
+            float* out = rgba + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
+            out[0] = c.x;
+            out[1] = c.y;
+            out[2] = c.z;
+            out[3] = c.w;
+            samples += uint64_t(st.samples[j]);
+            skipped += uint64_t(st.skipped[j]);
+          }
+        }
+      }
+    }
+  }
+  return CpuFrameResult{samples, uint64_t(g.imageWidth) * g.imageHeight, skipped, used};
+}
+
+}  // namespace
+
+const PacketKernel& packetKernel() {
+  static const PacketKernel k = choosePacketKernel();
+  return k;
+}
+
+CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
+  const core::FrameParams& f = *ff.frame;
+  const PaddedVolume& pv = *ff.padded;
+  if (pv.empty() || pv.source() != ff.volume->data() || pv.type() != ff.volume->type()) {
+    throw Error(ErrorKind::Usage, "fast CPU path: the padded volume is not the frame's volume");
+  }
+  MarchInputs in;
+  in.voxels = pv.base();
+  in.type = int(pv.type());
+  in.elementBytes = pv.elementBytes();
+  in.strideY = int(pv.strideY());
+  in.strideZ = int(pv.strideZ());
+  in.offsetBias = int(pv.byteOffset(-1, 0, 0));
+  in.dims = pv.dims();
+  in.scale = sampleScale(pv.type());
+  in.table = ff.table;
+  in.tableSize = ff.tableSize;
+  in.march = f.march;
+  if (ff.skip && ff.skip->usable) {
+    in.skip = ff.skip->cls.data();
+    in.skipDims = ff.skip->dims;
+    in.skipShift = ff.skip->shift;
+  }
+  switch (pv.type()) {
+    case VoxelType::U8:
+      return renderTiles<uint8_t>(ff, in, rgba);
+    case VoxelType::U16:
+      return renderTiles<uint16_t>(ff, in, rgba);
+    case VoxelType::I16:
+      return renderTiles<int16_t>(ff, in, rgba);
+    case VoxelType::F32:
+      return renderTiles<float>(ff, in, rgba);
+  }
+  return {};
+}
+
+}  // namespace volcast::cpu

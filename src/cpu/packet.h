@@ -1,0 +1,56 @@
+// Plain data between the fast path's driver (fast_renderer.cpp, scalar, one pixel at a time)
+// and its SIMD march (packet_march.cpp, one packet of up to kMaxLanes pixel rays per call).
+#pragma once
+
+#include <cstdint>
+
+#include "core/frame.h"
+#include "core/worklist.h"
+
+namespace volcast::cpu {
+
+inline constexpr int kMaxLanes = 16;
+
+// Per lane, structure of arrays; lanes at or beyond the packet's width, or without a pixel, or
+// whose ray misses the box, have live == 0.
+struct alignas(64) PacketRays {
+  alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes];  // index-space ray
+  alignas(64) float dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
+  alignas(64) float ex[kMaxLanes], ey[kMaxLanes], ez[kMaxLanes];  // to the eye (-world dir)
+  alignas(64) float lx[kMaxLanes], ly[kMaxLanes], lz[kMaxLanes];  // to the light
+  alignas(64) float hx[kMaxLanes], hy[kMaxLanes], hz[kMaxLanes];  // Blinn-Phong half vector
+  alignas(64) float t0[kMaxLanes], t1[kMaxLanes];                 // box interval
+  alignas(64) float tBase[kMaxLanes];                             // lattice base
+  alignas(64) float delta[kMaxLanes];  // index-space rounding allowance of skipping
+  alignas(64) int32_t live[kMaxLanes];
+};
+
+// What the march leaves per lane (the core::RayState fields the scalar finish needs).
+struct alignas(64) PacketState {
+  alignas(64) float r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
+  alignas(64) float maxValue[kMaxLanes];
+  alignas(64) int32_t samples[kMaxLanes];
+  alignas(64) int32_t skipped[kMaxLanes];  // samples the skip grid proved could not matter
+  // Iso: the lane crossed the iso value between lattice samples ta (value va) and tb.
+  alignas(64) int32_t crossed[kMaxLanes];
+  alignas(64) float ta[kMaxLanes], va[kMaxLanes], tb[kMaxLanes];
+};
+
+// Everything one frame's march reads besides the rays.
+struct MarchInputs {
+  const uint8_t* voxels = nullptr;  // PaddedVolume::base()
+  int type = 0;                     // VoxelType as int
+  int elementBytes = 1;
+  int strideY = 0, strideZ = 0;  // elements
+  int offsetBias = 0;            // bytes: PaddedVolume::byteOffset(-1, 0, 0)
+  core::Int3 dims;
+  float scale = 1;  // sampleScale(type)
+  const core::Vec4* table = nullptr;
+  int tableSize = 0;
+  core::MarchParams march;
+  const uint8_t* skip = nullptr;  // SkipGrid::cls, or null: no skipping
+  core::Int3 skipDims;
+  int skipShift = 3;
+};
+
+}  // namespace volcast::cpu

@@ -1,0 +1,307 @@
+// The fast path's march (SIMD across the rays of a packet, Highway with runtime dispatch): the
+// loop of core::renderPixelFromSegments / core::marchSegment run for every lane at once. All
+// lanes step through the same lattice index k of the packet's shared segments; a lane takes the
+// sample k when k lies in its own [kBegin, kEnd] of the segment and it is not done, exactly the
+// samples the reference takes for that pixel. Where every active lane's sample falls in a leaf of
+// the skip grid that cannot change the image, the packet jumps to the first lattice index past
+// those leaves (see the exactness argument at skipTo).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "cpu/packet_march.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <climits>
+#include <cstdint>
+
+#include "cpu/packet.h"
+#include "cpu/packet_kernel.h"
+#include "cpu/packet_sample-inl.h"
+#include "cpu/skip_grid.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace volcast::cpu::HWY_NAMESPACE {
+
+enum Kind { kDvrFlat, kDvrShaded, kMip, kIso };
+
+HWY_INLINE int laneMin(VI v, hn::Mask<DI> m) {
+  return hn::GetLane(hn::MinOfLanes(DI(), hn::IfThenElse(m, v, hn::Set(DI(), INT_MAX))));
+}
+HWY_INLINE int laneMax(VI v, hn::Mask<DI> m) {
+  return hn::GetLane(hn::MaxOfLanes(DI(), hn::IfThenElse(m, v, hn::Set(DI(), INT_MIN))));
+}
+HWY_INLINE hn::Mask<DI> toI(MF m) {
+  return hn::RebindMask(DI(), m);
+}
+HWY_INLINE MF toF(hn::Mask<DI> m) {
+  return hn::RebindMask(DF(), m);
+}
+
+// The lanes' rays, loaded once per packet.
+struct Lanes {
+  V3 o, d, toEye, toLight, half;
+  VF t0, t1, tBase, delta, dt;
+  MF live;
+};
+
+HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt) {
+  const DF df;
+  Lanes l;
+  l.o = V3{hn::Load(df, r.ox), hn::Load(df, r.oy), hn::Load(df, r.oz)};
+  l.d = V3{hn::Load(df, r.dx), hn::Load(df, r.dy), hn::Load(df, r.dz)};
+  l.toEye = V3{hn::Load(df, r.ex), hn::Load(df, r.ey), hn::Load(df, r.ez)};
+  l.toLight = V3{hn::Load(df, r.lx), hn::Load(df, r.ly), hn::Load(df, r.lz)};
+  l.half = V3{hn::Load(df, r.hx), hn::Load(df, r.hy), hn::Load(df, r.hz)};
+  l.t0 = hn::Load(df, r.t0);
+  l.t1 = hn::Load(df, r.t1);
+  l.tBase = hn::Load(df, r.tBase);
+  l.delta = hn::Load(df, r.delta);
+  l.dt = hn::Set(df, dt);
+  l.live = toF(hn::Ne(hn::Load(DI(), r.live), hn::Zero(DI())));
+  return l;
+}
+
+// The skip class of each lane's sample (SkipGrid::cls of the leaf holding its cell).
+HWY_INLINE VI skipClass(const MarchInputs& in, const Cell& c, VI* leaf) {
+  const DI di;
+  const VI z = hn::Zero(di);
+  const VI lx =
+      hn::Min(hn::ShiftRightSame(hn::Max(c.ix, z), in.skipShift), hn::Set(di, in.skipDims.x - 1));
+  const VI ly =
+      hn::Min(hn::ShiftRightSame(hn::Max(c.iy, z), in.skipShift), hn::Set(di, in.skipDims.y - 1));
+  const VI lz =
+      hn::Min(hn::ShiftRightSame(hn::Max(c.iz, z), in.skipShift), hn::Set(di, in.skipDims.z - 1));
+  leaf[0] = lx;
+  leaf[1] = ly;
+  leaf[2] = lz;
+  const VI idx = hn::Add(
+      hn::Mul(hn::Add(hn::Mul(lz, hn::Set(di, in.skipDims.y)), ly), hn::Set(di, in.skipDims.x)),
+      lx);
+  return hn::BitCast(di, hn::And(gatherWord(in.skip, idx), hn::Set(DU(), 0xFFu)));
+}
+
+// One axis of the slab test against the lane's leaf box shrunk by delta (a leaf at the low or
+// high end of the grid reaches to infinity there: clamped cells fall into it).
+HWY_INLINE void leafSlab(VI leaf, int shift, int last, VF o, VF d, VF delta, VF& enter, VF& exit) {
+  const DF df;
+  const DI di;
+  const VF inf = hn::Set(df, 3.0e38f);
+  const VF lo0 = hn::ConvertTo(df, hn::ShiftLeftSame(leaf, shift));
+  const VF hi0 = hn::ConvertTo(df, hn::ShiftLeftSame(hn::Add(leaf, hn::Set(di, 1)), shift));
+  const VF lo = hn::IfThenElse(toF(hn::Eq(leaf, hn::Zero(di))), hn::Neg(inf), hn::Add(lo0, delta));
+  const VF hi = hn::IfThenElse(toF(hn::Eq(leaf, hn::Set(di, last))), inf, hn::Sub(hi0, delta));
+  const VF ta = hn::Div(hn::Sub(lo, o), d), tb = hn::Div(hn::Sub(hi, o), d);
+  const MF flat = hn::Eq(d, hn::Zero(df));  // p stays o exactly on this axis: no constraint
+  enter = hn::Max(enter, hn::IfThenElse(flat, hn::Neg(inf), hn::Min(ta, tb)));
+  exit = hn::Min(exit, hn::IfThenElse(flat, inf, hn::Max(ta, tb)));
+}
+
+// Why skipping is exact: every lane that takes sample k has it in a leaf of class != kNeeded
+// (checked on the very position the sample would be read at). Its later samples up to the exit
+// of that leaf's box shrunk by delta -- the rounding allowance of positions, far above the few
+// ulps by which a computed sample point and a slab parameter can be off -- lie in the same leaf
+// when sample k itself lies in the shrunk box; otherwise only sample k is skipped. DVR: those
+// samples have zero opacity and the reference composites nothing for them; MIP: they are below
+// every visible value, so the visible maximum (or the background) is unchanged; iso: they lie on
+// the side of the iso value of the lane's previous sample (checked), so no crossing is among
+// them, and the lane's previous sample becomes the last of them with that side.
+HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const Cell& c, const VI* leaf, VF t,
+                      MF act, int k) {
+  const DF df;
+  VF enter = hn::Set(df, -3.0e38f), exit = hn::Set(df, 3.0e38f);
+  leafSlab(leaf[0], in.skipShift, in.skipDims.x - 1, l.o.x, l.d.x, l.delta, enter, exit);
+  leafSlab(leaf[1], in.skipShift, in.skipDims.y - 1, l.o.y, l.d.y, l.delta, enter, exit);
+  leafSlab(leaf[2], in.skipShift, in.skipDims.z - 1, l.o.z, l.d.z, l.delta, enter, exit);
+  (void)c;
+  const VF q = hn::Min(hn::Ceil(hn::Div(hn::Sub(exit, l.tBase), l.dt)), hn::Set(df, 1.0e9f));
+  const VI next = hn::Max(hn::ConvertTo(DI(), q), hn::Set(DI(), k + 1));
+  const MF inside = hn::Le(enter, t);
+  const VI jump = hn::IfThenElse(toI(inside), next, hn::Set(DI(), k + 1));
+  return laneMin(jump, toI(act));
+}
+
+template <class T, int kKind>
+HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
+                            const core::RaySegment* segs, int count, PacketState& out) {
+  const DF df;
+  const DI di;
+  const core::MarchParams& m = in.march;
+  const Lanes l = loadLanes(rays, m.dt);
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  const VF iso = hn::Set(df, m.isoValue), term = hn::Set(df, m.termination);
+  VF ar = zero, ag = zero, ab = zero, aa = zero;
+  VF maxV = hn::Set(df, -3.0e38f), prevV = zero;
+  VF crossTa = zero, crossVa = zero, crossTb = zero;
+  VI nextK = hn::Set(di, -2147483647), prevK = hn::Set(di, -2147483647);
+  VI samples = hn::Zero(di), skipped = hn::Zero(di);
+  MF done = hn::Not(l.live), crossed = hn::FirstN(df, 0);
+  const bool skipping = in.skip != nullptr;
+  bool checkSkip = true;  // DVR: only while the last samples composited nothing
+
+  for (int s = 0; s < count && !hn::AllTrue(df, done); ++s) {
+    const VF t0 = hn::Max(hn::Set(df, segs[s].t0), l.t0),
+             t1 = hn::Min(hn::Set(df, segs[s].t1), l.t1);
+    const MF valid = hn::AndNot(done, hn::Le(t0, t1));
+    if (hn::AllFalse(df, valid)) continue;
+    const VI kb = hn::Max(hn::ConvertTo(di, hn::Ceil(hn::Div(hn::Sub(t0, l.tBase), l.dt))), nextK);
+    const VI ke = hn::ConvertTo(di, hn::Floor(hn::Div(hn::Sub(t1, l.tBase), l.dt)));
+    int k = laneMin(kb, toI(valid));
+    const int kHi = laneMax(ke, toI(valid));
+    while (k <= kHi) {
+      const VI kv = hn::Set(di, k);
+      const MF inRange = toF(hn::Not(hn::Or(hn::Gt(kb, kv), hn::Gt(kv, ke))));
+      const MF act = hn::AndNot(done, hn::And(valid, inRange));
+      if (hn::AllFalse(df, act)) {  // the live lanes start later or have finished
+        const auto pending = hn::And(toI(hn::AndNot(done, valid)), hn::Gt(kb, kv));
+        if (hn::AllFalse(di, pending)) break;
+        k = laneMin(kb, pending);
+        continue;
+      }
+      const VF t = hn::Add(l.tBase, hn::Mul(hn::Set(df, float(k)), l.dt));
+      const Cell c = cellAt(in, hn::Add(l.o.x, hn::Mul(l.d.x, t)),
+                            hn::Add(l.o.y, hn::Mul(l.d.y, t)), hn::Add(l.o.z, hn::Mul(l.d.z, t)));
+      if (skipping && checkSkip) {
+        VI leaf[3];
+        const VI cls = skipClass(in, c, leaf);
+        auto can = hn::Ne(cls, hn::Zero(di));
+        if (kKind == kIso) {  // a lane whose previous sample is on the other side must look
+          const auto below = hn::Eq(cls, hn::Set(di, SkipGrid::kSkipBelow));
+          const auto prevBelow = toI(hn::Lt(prevV, iso));
+          const auto consecutive = hn::Eq(prevK, hn::Sub(kv, hn::Set(di, 1)));
+          const auto sameSide = hn::Not(hn::Xor(below, prevBelow));
+          can = hn::And(can, hn::Or(hn::Not(consecutive), sameSide));
+        }
+        if (hn::AllTrue(di, hn::Or(can, hn::Not(toI(act))))) {
+          int next = skipTo(in, l, c, leaf, t, act, k);
+          const auto pending = hn::And(toI(hn::AndNot(done, valid)), hn::Gt(kb, kv));
+          if (!hn::AllFalse(di, pending)) next = std::min(next, laneMin(kb, pending));
+          const auto a = toI(act);
+          const VI last = hn::Min(hn::Set(di, next - 1), ke);
+          skipped =
+              hn::Add(skipped, hn::IfThenElseZero(a, hn::Add(hn::Sub(last, kv), hn::Set(di, 1))));
+          if (kKind == kIso) {
+            prevK = hn::IfThenElse(a, last, prevK);
+            const VF side = hn::IfThenElse(toF(hn::Eq(cls, hn::Set(di, SkipGrid::kSkipBelow))),
+                                           hn::Set(df, -3.0e38f), hn::Set(df, 3.0e38f));
+            prevV = hn::IfThenElse(act, side, prevV);
+          }
+          k = next;
+          continue;
+        }
+      }
+      samples = hn::Add(samples, hn::IfThenElseZero(toI(act), hn::Set(di, 1)));
+      if (kKind == kDvrFlat || kKind == kDvrShaded) {
+        CellRows r;
+        readCell<T, kKind == kDvrShaded>(in, c, r);
+        const TableAt at = tableAt(in, r.value);
+        const VF alpha = tableChannel(in, at, 3);
+        const MF paint = hn::And(act, hn::Gt(alpha, zero));
+        checkSkip = hn::AllFalse(df, paint);
+        if (!checkSkip) {
+          V3 rgb{tableChannel(in, at, 0), tableChannel(in, at, 1), tableChannel(in, at, 2)};
+          if (kKind == kDvrShaded) {
+            const V3 g = gradient<T>(in, c, r);
+            rgb = blinnPhong(in, rgb, alpha, g, l.toEye, l.toLight, l.half);
+          }
+          const VF w = hn::Sub(one, aa);  // core::compositeFrontToBack
+          ar = hn::IfThenElse(paint, hn::Add(ar, hn::Mul(w, rgb.x)), ar);
+          ag = hn::IfThenElse(paint, hn::Add(ag, hn::Mul(w, rgb.y)), ag);
+          ab = hn::IfThenElse(paint, hn::Add(ab, hn::Mul(w, rgb.z)), ab);
+          aa = hn::IfThenElse(paint, hn::Add(aa, hn::Mul(w, alpha)), aa);
+          done = hn::Or(done, hn::And(paint, hn::Ge(aa, term)));
+        }
+      } else if (kKind == kMip) {
+        CellRows r;
+        readCell<T, false>(in, c, r);
+        maxV = hn::IfThenElse(act, hn::Max(maxV, r.value), maxV);
+      } else {
+        CellRows r;
+        readCell<T, false>(in, c, r);
+        const VF v = r.value;
+        const auto consecutive = toF(hn::Eq(prevK, hn::Sub(kv, hn::Set(di, 1))));
+        const MF flips = hn::Xor(hn::Lt(prevV, iso), hn::Lt(v, iso));
+        const MF cross = hn::And(act, hn::And(consecutive, flips));
+        if (!hn::AllFalse(df, cross)) {
+          crossTa = hn::IfThenElse(cross, hn::Sub(t, l.dt), crossTa);
+          crossVa = hn::IfThenElse(cross, prevV, crossVa);
+          crossTb = hn::IfThenElse(cross, t, crossTb);
+          crossed = hn::Or(crossed, cross);
+          done = hn::Or(done, cross);
+        }
+        const MF keep = hn::AndNot(cross, act);
+        prevK = hn::IfThenElse(toI(keep), kv, prevK);
+        prevV = hn::IfThenElse(keep, v, prevV);
+      }
+      ++k;
+    }
+    nextK = hn::IfThenElse(toI(valid), hn::Max(kb, hn::Add(ke, hn::Set(di, 1))), nextK);
+  }
+  hn::Store(ar, df, out.r);
+  hn::Store(ag, df, out.g);
+  hn::Store(ab, df, out.b);
+  hn::Store(aa, df, out.a);
+  hn::Store(maxV, df, out.maxValue);
+  hn::Store(samples, di, out.samples);
+  hn::Store(skipped, di, out.skipped);
+  hn::Store(hn::IfThenElseZero(toI(crossed), hn::Set(di, 1)), di, out.crossed);
+  hn::Store(crossTa, df, out.ta);
+  hn::Store(crossVa, df, out.va);
+  hn::Store(crossTb, df, out.tb);
+}
+
+template <class T>
+void marchType(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,
+               int count, PacketState& out) {
+  switch (in.march.mode) {
+    case core::Mode::Dvr:
+      if (in.march.shading.enabled) return marchKind<T, kDvrShaded>(in, rays, segs, count, out);
+      return marchKind<T, kDvrFlat>(in, rays, segs, count, out);
+    case core::Mode::Mip:
+      return marchKind<T, kMip>(in, rays, segs, count, out);
+    case core::Mode::Iso:
+      return marchKind<T, kIso>(in, rays, segs, count, out);
+  }
+}
+
+void marchPacket(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,
+                 int count, PacketState& out) {
+  switch (in.type) {
+    case 0:
+      return marchType<uint8_t>(in, rays, segs, count, out);
+    case 1:
+      return marchType<uint16_t>(in, rays, segs, count, out);
+    case 2:
+      return marchType<int16_t>(in, rays, segs, count, out);
+    default:
+      return marchType<float>(in, rays, segs, count, out);
+  }
+}
+
+int packetLanes() {
+  return int(hn::Lanes(DF()));
+}
+
+const char* targetName() {
+  return hwy::TargetName(HWY_TARGET);
+}
+
+}  // namespace volcast::cpu::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace volcast::cpu {
+
+HWY_EXPORT(marchPacket);
+HWY_EXPORT(packetLanes);
+HWY_EXPORT(targetName);
+
+PacketKernel choosePacketKernel() {
+  PacketKernel k;
+  // The first dispatched call picks the target; the pointer taken after it is that target's.
+  k.lanes = HWY_DYNAMIC_DISPATCH(packetLanes)();
+  k.target = HWY_DYNAMIC_DISPATCH(targetName)();
+  k.march = HWY_DYNAMIC_DISPATCH(marchPacket);
+  return k;
+}
+
+}  // namespace volcast::cpu
+#endif

@@ -1,0 +1,236 @@
+// Per target (Highway): the per-sample math of the shared core for a packet of samples, with the
+// same operations in the same order as core/sampling.h, classify.h, shading.h and composite.h
+// (the fast path's sources are compiled without FMA contraction), so a sample's value, colour and
+// gradient are the reference's bit for bit; only powf of the specular term is a vector exp/log.
+#if defined(VOLCAST_CPU_PACKET_SAMPLE_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef VOLCAST_CPU_PACKET_SAMPLE_INL_H_
+#undef VOLCAST_CPU_PACKET_SAMPLE_INL_H_
+#else
+#define VOLCAST_CPU_PACKET_SAMPLE_INL_H_
+#endif
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+#include "core/vec.h"
+#include "cpu/packet.h"
+#include "cpu/packet_fetch-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace volcast::cpu::HWY_NAMESPACE {
+
+// core::lerpf: a + (b - a) * t.
+HWY_INLINE VF lerp(VF a, VF b, VF t) {
+  return hn::Add(a, hn::Mul(hn::Sub(b, a), t));
+}
+
+struct V3 {
+  VF x, y, z;
+};
+// core::dot: (a.x * b.x + a.y * b.y) + a.z * b.z.
+HWY_INLINE VF dot(const V3& a, const V3& b) {
+  return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
+}
+
+// Where a packet samples: the cell floor(p) (clamped to [-1, n - 1] per axis, which the apron
+// makes the same as the reference's per-corner clamp for every p within the box), the byte
+// offset of its quad base, and the trilinear weights.
+struct Cell {
+  VF px, py, pz;  // the sample points
+  VF fx, fy, fz;  // floor(p)
+  VI ix, iy, iz;  // clamped cell
+  VF wx, wy, wz;  // p - floor(p)
+  VI off;         // byte offset of voxel (ix - 1, iy, iz)
+};
+
+HWY_INLINE Cell cellAt(const MarchInputs& in, VF px, VF py, VF pz) {
+  const DI di;
+  Cell c;
+  c.px = px;
+  c.py = py;
+  c.pz = pz;
+  c.fx = hn::Floor(px);
+  c.fy = hn::Floor(py);
+  c.fz = hn::Floor(pz);
+  c.wx = hn::Sub(px, c.fx);
+  c.wy = hn::Sub(py, c.fy);
+  c.wz = hn::Sub(pz, c.fz);
+  const VI lo = hn::Set(di, -1);
+  c.ix = hn::Min(hn::Max(hn::ConvertTo(di, c.fx), lo), hn::Set(di, in.dims.x - 1));
+  c.iy = hn::Min(hn::Max(hn::ConvertTo(di, c.fy), lo), hn::Set(di, in.dims.y - 1));
+  c.iz = hn::Min(hn::Max(hn::ConvertTo(di, c.fz), lo), hn::Set(di, in.dims.z - 1));
+  const VI e = hn::Add(
+      hn::Add(hn::Mul(c.iz, hn::Set(di, in.strideZ)), hn::Mul(c.iy, hn::Set(di, in.strideY))),
+      c.ix);
+  c.off = hn::Add(hn::Mul(e, hn::Set(di, in.elementBytes)), hn::Set(di, in.offsetBias));
+  return c;
+}
+
+// The four rows of the cell, x-interpolated; the order of DenseGrid::sample.
+struct CellRows {
+  VF q00[4], q10[4], q01[4],
+      q11[4];             // quads of rows (y, z), (y + 1, z), (y, z + 1), (y + 1, z + 1)
+  VF r00, r10, r01, r11;  // the same rows at p.x
+  VF y0, y1;              // lerp(r00, r10, wy), lerp(r01, r11, wy)
+  VF value;
+};
+
+template <class T, bool kQuads>
+HWY_INLINE void readCell(const MarchInputs& in, const Cell& c, CellRows& r) {
+  const DI di;
+  const VF s = hn::Set(DF(), in.scale);
+  const VI dy = hn::Set(di, in.strideY * in.elementBytes);
+  const VI dz = hn::Set(di, in.strideZ * in.elementBytes);
+  const VI o10 = hn::Add(c.off, dy), o01 = hn::Add(c.off, dz), o11 = hn::Add(o10, dz);
+  if (kQuads) {
+    Rows<T>::quad(in.voxels, c.off, s, r.q00);
+    Rows<T>::quad(in.voxels, o10, s, r.q10);
+    Rows<T>::quad(in.voxels, o01, s, r.q01);
+    Rows<T>::quad(in.voxels, o11, s, r.q11);
+    r.r00 = lerp(r.q00[1], r.q00[2], c.wx);
+    r.r10 = lerp(r.q10[1], r.q10[2], c.wx);
+    r.r01 = lerp(r.q01[1], r.q01[2], c.wx);
+    r.r11 = lerp(r.q11[1], r.q11[2], c.wx);
+  } else {
+    VF a, b;
+    Rows<T>::pair(in.voxels, c.off, s, a, b);
+    r.r00 = lerp(a, b, c.wx);
+    Rows<T>::pair(in.voxels, o10, s, a, b);
+    r.r10 = lerp(a, b, c.wx);
+    Rows<T>::pair(in.voxels, o01, s, a, b);
+    r.r01 = lerp(a, b, c.wx);
+    Rows<T>::pair(in.voxels, o11, s, a, b);
+    r.r11 = lerp(a, b, c.wx);
+  }
+  r.y0 = lerp(r.r00, r.r10, c.wy);
+  r.y1 = lerp(r.r01, r.r11, c.wy);
+  r.value = lerp(r.y0, r.y1, c.wz);
+}
+
+// A row at p.x, read as a pair at the given byte offset.
+template <class T>
+HWY_INLINE VF rowAt(const MarchInputs& in, VI off, VF wx) {
+  VF a, b;
+  Rows<T>::pair(in.voxels, off, hn::Set(DF(), in.scale), a, b);
+  return lerp(a, b, wx);
+}
+
+// p + 1 on an axis may round up to the next integer (then its weight is exactly 0 and only the
+// lower voxel counts): the weight, and whether the lower voxel is the second one up.
+struct PlusOne {
+  VF w;
+  MF shifted;
+};
+HWY_INLINE PlusOne plusOne(VF p, VF f) {
+  const VF q = hn::Add(p, hn::Set(DF(), 1.0f)), fq = hn::Floor(q);
+  return PlusOne{hn::Sub(q, fq), hn::Gt(fq, hn::Add(f, hn::Set(DF(), 1.0f)))};
+}
+// p - 1 floors to floor(p) - 1 for every p >= -1 (the subtraction is exact or rounds within the
+// same unit interval): only the weight is needed.
+HWY_INLINE VF minusOne(VF p) {
+  const VF q = hn::Sub(p, hn::Set(DF(), 1.0f));
+  return hn::Sub(q, hn::Floor(q));
+}
+
+// core::centralGradient: six trilinear samples one voxel apart, from the cell's quads and eight
+// more rows; each S(p +- e) interpolated exactly as DenseGrid::sample interpolates it.
+template <class T>
+HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) {
+  const DI di;
+  const VI dy = hn::Set(di, in.strideY * in.elementBytes);
+  const VI dz = hn::Set(di, in.strideZ * in.elementBytes);
+  // x: rows of the cell; S(p + ex) from voxels x + 1, x + 2 (or x + 2 alone), S(p - ex) from x - 1,
+  // x.
+  const PlusOne xp = plusOne(c.px, c.fx);
+  const VF wxm = minusOne(c.px);
+  auto xPlus = [&](const VF* q) {
+    return lerp(hn::IfThenElse(xp.shifted, q[3], q[2]), q[3], xp.w);
+  };
+  auto xMinus = [&](const VF* q) { return lerp(q[0], q[1], wxm); };
+  const VF sxp =
+      lerp(lerp(xPlus(r.q00), xPlus(r.q10), c.wy), lerp(xPlus(r.q01), xPlus(r.q11), c.wy), c.wz);
+  const VF sxm = lerp(lerp(xMinus(r.q00), xMinus(r.q10), c.wy),
+                      lerp(xMinus(r.q01), xMinus(r.q11), c.wy), c.wz);
+  // y: rows y - 1 and y + 2 at z and z + 1.
+  const VF ym0 = rowAt<T>(in, hn::Sub(c.off, dy), c.wx);
+  const VF yp0 = rowAt<T>(in, hn::Add(c.off, hn::Add(dy, dy)), c.wx);
+  const VF ym1 = rowAt<T>(in, hn::Add(hn::Sub(c.off, dy), dz), c.wx);
+  const VF yp1 = rowAt<T>(in, hn::Add(hn::Add(c.off, hn::Add(dy, dy)), dz), c.wx);
+  const PlusOne yq = plusOne(c.py, c.fy);
+  const VF syp = lerp(lerp(hn::IfThenElse(yq.shifted, yp0, r.r10), yp0, yq.w),
+                      lerp(hn::IfThenElse(yq.shifted, yp1, r.r11), yp1, yq.w), c.wz);
+  const VF wym = minusOne(c.py);
+  const VF sym = lerp(lerp(ym0, r.r00, wym), lerp(ym1, r.r01, wym), c.wz);
+  // z: rows z - 1 and z + 2 at y and y + 1.
+  const VF zm0 = rowAt<T>(in, hn::Sub(c.off, dz), c.wx);
+  const VF zm1 = rowAt<T>(in, hn::Sub(hn::Add(c.off, dy), dz), c.wx);
+  const VF zp0 = rowAt<T>(in, hn::Add(c.off, hn::Add(dz, dz)), c.wx);
+  const VF zp1 = rowAt<T>(in, hn::Add(hn::Add(c.off, dy), hn::Add(dz, dz)), c.wx);
+  const PlusOne zq = plusOne(c.pz, c.fz);
+  const VF zUp = lerp(zp0, zp1, c.wy);
+  const VF szp = lerp(hn::IfThenElse(zq.shifted, zUp, r.y1), zUp, zq.w);
+  const VF szm = lerp(lerp(zm0, zm1, c.wy), r.y0, minusOne(c.pz));
+  // make3(gx, gy, gz) * invSpacing * 0.5f
+  const VF half = hn::Set(DF(), 0.5f);
+  const core::Vec3 is = in.march.invSpacing;
+  return V3{hn::Mul(hn::Mul(hn::Sub(sxp, sxm), hn::Set(DF(), is.x)), half),
+            hn::Mul(hn::Mul(hn::Sub(syp, sym), hn::Set(DF(), is.y)), half),
+            hn::Mul(hn::Mul(hn::Sub(szp, szm), hn::Set(DF(), is.z)), half)};
+}
+
+// core::normalizeScalar then core::lookupTable's index and fraction.
+struct TableAt {
+  VI i4;  // 4 * entry index (floats into the Vec4 table)
+  VF f;
+};
+HWY_INLINE TableAt tableAt(const MarchInputs& in, VF v) {
+  const DF df;
+  const DI di;
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  const core::MarchParams& m = in.march;
+  VF s = hn::Min(
+      hn::Max(hn::Mul(hn::Sub(v, hn::Set(df, m.windowLo)), hn::Set(df, m.windowInvWidth)), zero),
+      one);
+  const VF x = hn::Mul(hn::Min(hn::Max(s, zero), one), hn::Set(df, float(in.tableSize - 1)));
+  const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, in.tableSize - 2));
+  return TableAt{hn::ShiftLeft<2>(i), hn::Sub(x, hn::ConvertTo(df, i))};
+}
+HWY_INLINE VF tableChannel(const MarchInputs& in, const TableAt& at, int channel) {
+  const DF df;
+  const float* t = &in.table[0].x + channel;
+  const VF a = hn::GatherIndex(df, t, at.i4);
+  const VF b = hn::GatherIndex(df, t, hn::Add(at.i4, hn::Set(DI(), 4)));
+  return lerp(a, b, at.f);
+}
+
+// core::blinnPhong (two-sided; flat regions get ambient + diffuse).
+HWY_INLINE V3 blinnPhong(const MarchInputs& in, V3 c, VF alpha, const V3& grad, const V3& toEye,
+                         const V3& toLight, const V3& half) {
+  const DF df;
+  const core::ShadingParams& sp = in.march.shading;
+  const VF zero = hn::Zero(df);
+  const VF g = hn::Sqrt(dot(grad, grad));
+  const MF flat = hn::Lt(g, hn::Set(df, sp.minGradient));
+  const VF inv = hn::Div(hn::Set(df, -1.0f), g);
+  V3 n{hn::Mul(grad.x, inv), hn::Mul(grad.y, inv), hn::Mul(grad.z, inv)};
+  const MF back = hn::Lt(dot(n, toEye), zero);
+  n = V3{hn::IfThenElse(back, hn::Neg(n.x), n.x), hn::IfThenElse(back, hn::Neg(n.y), n.y),
+         hn::IfThenElse(back, hn::Neg(n.z), n.z)};
+  const VF diff = hn::Max(dot(n, toLight), zero);
+  const VF nh = hn::Max(dot(n, half), zero);
+  const MF lit = hn::And(hn::Gt(diff, zero), hn::Gt(nh, zero));
+  const VF safe = hn::IfThenElse(lit, nh, hn::Set(df, 1.0f));
+  const VF pw = hn::Exp(df, hn::Mul(hn::Log(df, safe), hn::Set(df, sp.shininess)));
+  const VF spec = hn::IfThenElseZero(lit, pw);
+  const VF k = hn::Add(hn::Set(df, sp.ambient), hn::Mul(hn::Set(df, sp.diffuse), diff));
+  const VF sa = hn::Mul(hn::Mul(hn::Set(df, sp.specular), spec), alpha);
+  const VF kFlat = hn::Set(df, sp.ambient + sp.diffuse);
+  return V3{hn::IfThenElse(flat, hn::Mul(c.x, kFlat), hn::Add(hn::Mul(c.x, k), sa)),
+            hn::IfThenElse(flat, hn::Mul(c.y, kFlat), hn::Add(hn::Mul(c.y, k), sa)),
+            hn::IfThenElse(flat, hn::Mul(c.z, kFlat), hn::Add(hn::Mul(c.z, k), sa))};
+}
+
+}  // namespace volcast::cpu::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // include guard

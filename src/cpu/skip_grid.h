@@ -1,0 +1,37 @@
+// Per frame (TF, mode, iso value): one byte per octree leaf that tells the fast path whether a
+// sample taken inside the leaf can change the image -- the same question stage 1 asks
+// (accel::OpacityRangeTable::needed), answered per leaf so that a ray packet can skip empty
+// leaves as it marches, without work lists:
+//   kNeeded:    a sample here may change the image;
+//   kSkipBelow: it cannot (DVR: zero opacity; MIP: below every visible value), and in iso mode
+//               every value here is below the iso value;
+//   kSkipAbove: iso mode: every value here is above the iso value.
+// A sample at index-space point p reads the cell floor(p) (clamped to the volume), and the cell's
+// eight voxels lie in the leaf (floor(p) >> log2 B) (clamped to the leaf grid), whose range
+// holds them (MinMaxOctree), so the class of that leaf is the class of the sample.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "accel/minmax_octree.h"
+#include "accel/opacity_range_table.h"
+#include "core/vec.h"
+
+namespace volcast::cpu {
+
+struct SkipGrid {
+  static constexpr uint8_t kNeeded = 0, kSkipBelow = 1, kSkipAbove = 2;
+  std::vector<uint8_t> cls;  // x-fastest over the leaves, plus 3 bytes for 32-bit loads
+  core::Int3 dims;           // leaves per axis
+  int shift = 0;             // log2 of the leaf side B
+  int leafSide = 0;
+  bool usable = false;   // false: B is not a power of two (the fast path then skips nothing)
+  size_t skippable = 0;  // leaves whose class is not kNeeded
+
+  // Rebuilds cls for this table (the octree's level 0 against the range table).
+  void build(const accel::MinMaxOctree& tree, const accel::OpacityRangeTable& table, float isoValue,
+             int threads = 0);
+};
+
+}  // namespace volcast::cpu
