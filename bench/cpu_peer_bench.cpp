@@ -11,7 +11,9 @@
 //     [--termination 0.9922] [--iso 127.5] [--png PREFIX] [--json PATH]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -32,6 +34,7 @@ using namespace volcast;
 
 struct Args {
   std::string writeRaw, raw, png, json = "cpu_peer_bench.json", command;
+  std::string view = "z";  // z: the peer's; x or y: the same distance along that axis; oblique
   int n = 256, size = 512, reps = 7, warmup = 2;
   // VTK's fixed-point caster stops a ray when its remaining opacity falls below 255/32768.
   float termination = 1.0f - 255.0f / 32768.0f, iso = 127.5f;
@@ -86,6 +89,8 @@ Args parse(int argc, char** argv) {
       a.paths = split(v);
     } else if (f == "--ess") {
       a.ess = split(v);
+    } else if (f == "--view") {
+      a.view = v;
     } else if (f == "--png") {
       a.png = v;
     } else if (f == "--json") {
@@ -96,6 +101,13 @@ Args parse(int argc, char** argv) {
     }
   }
   return a;
+}
+
+// CPU time of the process (all threads), ms: steadier than wall time on a shared machine.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 double median(std::vector<double> v) {
@@ -145,14 +157,27 @@ int main(int argc, char** argv) {
   const std::shared_ptr<Volume> volume = peerVolume(a);
   auto renderer = Renderer::create(Backend::Cpu);
   renderer->setVolume(volume);
-  const Camera camera = testing::peerCamera(*volume);
+  Camera camera = testing::peerCamera(*volume);
+  if (a.view != "z") {  // the same distance from the centre, along another direction
+    const std::array<float, 3> c = camera.target;
+    const float d = c[2] - camera.eye[2];
+    const float s = a.view == "oblique" ? d / std::sqrt(3.0f) : d;
+    const std::array<float, 3> dir = a.view == "x"   ? std::array<float, 3>{d, 0, 0}
+                                     : a.view == "y" ? std::array<float, 3>{0, d, 0}
+                                                     : std::array<float, 3>{s, s * 0.8f, s * 1.2f};
+    camera = Camera::lookAt({c[0] - dir[0], c[1] - dir[1], c[2] - dir[2]}, c,
+                            a.view == "y" ? std::array<float, 3>{0, 0, 1}
+                                          : std::array<float, 3>{0, 1, 0},
+                            camera.fovYDegrees);
+  }
   const TransferFunction tf = testing::peerTransferFunction();
   std::printf("volcast: %d^3 u8 gaussian field, %dx%d, peer TF and camera, termination %.4f\n", a.n,
               a.size, a.size, a.termination);
   std::printf("device: %s, %u hardware threads\ncommand: %s\n\n", renderer->deviceName().c_str(),
               std::thread::hardware_concurrency(), a.command.c_str());
-  std::printf("%-11s %3s %5s %-10s %-13s %9s %9s %9s %8s %11s %8s\n", "mode", "thr", "step", "path",
-              "ess", "ms", "stage1", "stage2", "Msamp", "Msamp/s", "skipped");
+  std::printf("%-11s %3s %5s %-10s %-13s %8s %8s %8s %8s %7s %9s %8s %5s\n", "mode", "thr", "step",
+              "path", "ess", "ms", "cpu ms", "stage1", "stage2", "Msamp", "Msamp/s", "skipped",
+              "lanes");
   nlohmann::json runs = nlohmann::json::array();
   for (const std::string& mode : a.modes) {
     for (const int threads : a.threads) {
@@ -164,10 +189,12 @@ int main(int argc, char** argv) {
             Image img;
             for (int i = 0; i < a.warmup; ++i)
               img = renderer->render(camera, tf, o, &s);
-            std::vector<double> wall, stage1, stage2;
+            std::vector<double> wall, cpu, stage1, stage2;
             for (int i = 0; i < a.reps; ++i) {
               const auto t0 = std::chrono::steady_clock::now();
+              const double c0 = processCpuMs();
               img = renderer->render(camera, tf, o, &s);
+              cpu.push_back(processCpuMs() - c0);
               wall.push_back(
                   std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                       .count());
@@ -175,11 +202,12 @@ int main(int argc, char** argv) {
               stage2.push_back(s.stage2Ms);
             }
             const double ms = median(wall), ms2 = median(stage2);
-            std::printf("%-11s %3d %5.2f %-10s %-13s %9.1f %9.2f %9.1f %8.2f %11.1f %7.1f%%  %s\n",
-                        mode.c_str(), s.threads, step, path.c_str(), ess.c_str(), ms,
-                        median(stage1), ms2, double(s.samples) * 1e-6,
-                        double(s.samples) / (ms2 * 1e3), 100 * s.skippedFraction,
-                        s.cpuPath.c_str());
+            std::printf(
+                "%-11s %3d %5.2f %-10s %-13s %8.1f %8.1f %8.2f %8.1f %7.2f %9.1f %7.1f%% %5.2f "
+                "%s\n",
+                mode.c_str(), s.threads, step, path.c_str(), ess.c_str(), ms, median(cpu),
+                median(stage1), ms2, double(s.samples) * 1e-6, double(s.samples) / (ms2 * 1e3),
+                100 * s.skippedFraction, s.laneUtilisation, s.cpuPath.c_str());
             std::fflush(stdout);
             runs.push_back({{"mode", mode},
                             {"threads", s.threads},
@@ -189,11 +217,13 @@ int main(int argc, char** argv) {
                             {"ess", ess},
                             {"ms_median", ms},
                             {"ms_all", wall},
+                            {"cpu_ms_median", median(cpu)},
                             {"stage1_ms_median", median(stage1)},
                             {"stage2_ms_median", ms2},
                             {"samples", s.samples},
                             {"samples_per_s_stage2", double(s.samples) / (ms2 * 1e-3)},
-                            {"skipped_fraction", s.skippedFraction}});
+                            {"skipped_fraction", s.skippedFraction},
+                            {"lane_utilisation", s.laneUtilisation}});
             if (!a.png.empty() && ess == a.ess.front()) {
               std::ostringstream name;
               name << a.png << "volcast-" << mode << "-t" << threads << "-s" << step << "-" << path

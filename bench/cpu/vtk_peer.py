@@ -33,7 +33,6 @@ from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
 # cuda-samples volumeRender's TF: entry i at (i + 0.5) / 9 of the value range.
 PEER_RGBA = [(0, 0, 0, 0), (1, 0, 0, 1), (1, .5, 0, 1), (1, 1, 0, 1), (0, 1, 0, 1),
              (0, 1, 1, 1), (0, 0, 1, 1), (1, 0, 1, 1), (0, 0, 0, 0)]
-INTERP = "nearest"
 SHADING = dict(ambient=0.25, diffuse=0.7, specular=0.35, power=32.0)  # volcast's defaults
 
 
@@ -52,7 +51,7 @@ def read_volume(path, n):
     return r
 
 
-def volume_property(mode, iso_value):
+def volume_property(mode, iso_value, interpolation):
     colour = vtkColorTransferFunction()
     opacity = vtkPiecewiseFunction()
     for i, (r, g, b, a) in enumerate(PEER_RGBA):
@@ -63,7 +62,10 @@ def volume_property(mode, iso_value):
     p.SetColor(colour)
     p.SetScalarOpacity(opacity)
     p.SetScalarOpacityUnitDistance(1.0)  # alpha per one-voxel step, as volcast's TF
-    p.SetInterpolationTypeToLinear() if INTERP == "linear" else p.SetInterpolationTypeToNearest()
+    if interpolation == 'linear':  # volcast samples trilinearly
+        p.SetInterpolationTypeToLinear()
+    else:
+        p.SetInterpolationTypeToNearest()
     if mode in ('dvr-shaded', 'iso'):
         p.ShadeOn()
         p.SetAmbient(SHADING['ambient'])
@@ -77,7 +79,7 @@ def volume_property(mode, iso_value):
     return p
 
 
-def make_scene(reader, n, size, mode, threads, iso_value):
+def make_scene(reader, n, size, mode, threads, iso_value, interpolation):
     mapper = vtkFixedPointVolumeRayCastMapper()
     mapper.SetInputConnection(reader.GetOutputPort())
     mapper.AutoAdjustSampleDistancesOff()
@@ -92,7 +94,7 @@ def make_scene(reader, n, size, mode, threads, iso_value):
         mapper.SetBlendModeToComposite()
     volume = vtkVolume()
     volume.SetMapper(mapper)
-    volume.SetProperty(volume_property(mode, iso_value))
+    volume.SetProperty(volume_property(mode, iso_value, interpolation))
     ren = vtkRenderer()
     ren.SetBackground(0, 0, 0)
     ren.AddVolume(volume)
@@ -112,7 +114,8 @@ def make_scene(reader, n, size, mode, threads, iso_value):
 
 
 def time_config(reader, args, mode, threads, step):
-    win, mapper = make_scene(reader, args.n, args.size, mode, threads, args.iso)
+    win, mapper = make_scene(reader, args.n, args.size, mode, threads, args.iso,
+                             args.interpolation)
     mapper.SetSampleDistance(step)
     mapper.SetInteractiveSampleDistance(step)
     for _ in range(args.warmup):
@@ -146,6 +149,7 @@ def main():
     ap.add_argument('--threads', default='2,1')
     ap.add_argument('--modes', default='dvr,dvr-shaded,mip,iso')
     ap.add_argument('--iso', type=float, default=127.5, help='iso value in stored units')
+    ap.add_argument('--interpolation', default='linear', choices=['linear', 'nearest'])
     ap.add_argument('--reps', type=int, default=7)
     ap.add_argument('--warmup', type=int, default=2)
     ap.add_argument('--png', default='', help='prefix: write the last frame of each config')
@@ -163,7 +167,7 @@ def main():
                       f"TimeToDraw {r['draw_ms_median']:7.1f} ms", flush=True)
     doc = dict(peer='vtkFixedPointVolumeRayCastMapper', vtk=vtkVersion.GetVTKVersion(),
                python=sys.version.split()[0], raw=args.raw, n=args.n, image=args.size,
-               interpolation='linear', iso_value=args.iso, runs=runs)
+               interpolation=args.interpolation, iso_value=args.iso, runs=runs)
     with open(args.json, 'w') as f:
         json.dump(doc, f, indent=2)
 

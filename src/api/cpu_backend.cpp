@@ -108,6 +108,7 @@ class CpuRenderer final : public Renderer {
       stats->backend = "cpu";
       stats->device = deviceName();
       stats->threads = r.threads;
+      stats->laneUtilisation = r.laneSteps ? double(r.samples) / double(r.laneSteps) : 0.0;
       stats->cpuPath =
           fast ? std::string("fast (") + cpu::packetKernel().target + ")"
                : (options.cpuPath == CpuPath::Fast ? "reference (fast: padded volume over 2 GiB)"

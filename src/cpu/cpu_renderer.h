@@ -13,6 +13,7 @@ struct CpuFrameResult {
   uint64_t rays = 0;
   uint64_t skipped = 0;  // fast path: samples skipped in empty leaves (no-skip count = sum)
   int threads = 0;
+  uint64_t laneSteps = 0;  // fast path: packet steps x lanes (samples / laneSteps = utilisation)
 };
 
 // Renders into rgba (width x height x 4 floats, premultiplied over the background).

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "volcast/error.h"
 
@@ -86,9 +88,9 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
   const core::WorklistView* wl = ff.worklist;
   const int tiles = g.tileCount(), rpt = g.regionsPerTile();
   const int threads = ff.threads > 0 ? ff.threads : omp_get_num_procs();
-  uint64_t samples = 0, skipped = 0;
+  uint64_t samples = 0, skipped = 0, steps = 0, painted = 0, jumps = 0, packets = 0;
   int used = 1;
-#pragma omp parallel num_threads(threads) reduction(+ : samples, skipped)
+#pragma omp parallel num_threads(threads) reduction(+ : samples, skipped, steps, painted, jumps, packets)
   {
 #pragma omp single
     used = omp_get_num_threads();
@@ -118,6 +120,10 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
           }
           clearLanes(rays, m);
           kernel.march(in, rays, segs, count, st);
+          steps += uint64_t(st.steps);
+          painted += uint64_t(st.painted);
+          jumps += uint64_t(st.jumps);
+          ++packets;
           for (int j = 0; j < m; ++j) {
             const core::Vec4 c = finishLane(sampler, classify, f, rays, st, j);
             float* out = rgba + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
@@ -132,10 +138,29 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
       }
     }
   }
-  return CpuFrameResult{samples, uint64_t(g.imageWidth) * g.imageHeight, skipped, used};
+  CpuFrameResult res{samples, uint64_t(g.imageWidth) * g.imageHeight, skipped, used};
+  res.laneSteps = steps * uint64_t(lanes);
+  if (std::getenv("VOLCAST_FAST_DEBUG"))
+    std::fprintf(
+        stderr, "packets %llu steps %llu jumps %llu samples %llu painted %llu skipped %llu\n",
+        (unsigned long long)packets, (unsigned long long)steps, (unsigned long long)jumps,
+        (unsigned long long)samples, (unsigned long long)painted, (unsigned long long)skipped);
+  return res;
 }
 
 }  // namespace
+
+void PackedColours::pack(const core::Vec4* table, int size) {
+  words.resize(size_t(size));
+  for (int i = 0; i < size; ++i) {
+    const core::Vec4 e = table[i];
+    const float inv = e.w > 0 ? 1.0f / e.w : 0.0f;
+    auto code = [&](float premultiplied, float codes) {
+      return uint32_t(std::lround(std::clamp(premultiplied * inv, 0.0f, 1.0f) * codes));
+    };
+    words[size_t(i)] = code(e.x, 2047) | (code(e.y, 2047) << 11) | (code(e.z, 1023) << 22);
+  }
+}
 
 const PacketKernel& packetKernel() {
   static const PacketKernel k = choosePacketKernel();
@@ -159,10 +184,17 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
   in.scale = sampleScale(pv.type());
   in.table = ff.table;
   in.tableSize = ff.tableSize;
+  thread_local PackedColours colours;
+  colours.pack(ff.table, ff.tableSize);
+  in.packedRgb = colours.words.data();
   in.march = f.march;
+  if (const char* e = std::getenv("VOLCAST_FAST_EXPERIMENT")) in.experiment = std::atoi(e);
   if (ff.skip && ff.skip->usable) {
-    in.skip = ff.skip->cls.data();
-    in.skipDims = ff.skip->dims;
+    in.skipLevels = ff.skip->levels;
+    for (int l = 0; l < in.skipLevels; ++l) {
+      in.skip[l] = ff.skip->cls[l].data();
+      in.skipDims[l] = ff.skip->dims[l];
+    }
     in.skipShift = ff.skip->shift;
   }
   switch (pv.type()) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "core/frame.h"
 #include "core/worklist.h"
@@ -34,6 +35,21 @@ struct alignas(64) PacketState {
   // Iso: the lane crossed the iso value between lattice samples ta (value va) and tb.
   alignas(64) int32_t crossed[kMaxLanes];
   alignas(64) float ta[kMaxLanes], va[kMaxLanes], tb[kMaxLanes];
+  int32_t steps = 0;
+  int32_t painted = 0;  // TEMPORARY
+  int32_t jumps =
+      0;  // TEMPORARY  // sampling steps of the packet (each takes up to `lanes` samples)
+};
+
+// The baked table's colour in one 32-bit word per entry, so that a colour lookup takes two
+// gathers instead of six: the straight colour (premultiplied rgb / alpha) in 11:11:10 bits. The
+// march multiplies each entry by its exact float alpha before the lerp, so a looked-up colour is
+// off by at most alpha x 0.5 / 1023 (half a code of the 10-bit channel); the weights of a ray's
+// colours, transmittance x alpha, sum to at most 1, so the image is off by at most 0.5 / 1023
+// per channel (about 1/8 of the 1/255 tolerance). Opacity stays float: it compounds.
+struct PackedColours {
+  std::vector<uint32_t> words;
+  void pack(const core::Vec4* table, int size);
 };
 
 // Everything one frame's march reads besides the rays.
@@ -47,10 +63,14 @@ struct MarchInputs {
   float scale = 1;  // sampleScale(type)
   const core::Vec4* table = nullptr;
   int tableSize = 0;
+  const uint32_t* packedRgb = nullptr;  // PackedColours::words
   core::MarchParams march;
-  const uint8_t* skip = nullptr;  // SkipGrid::cls, or null: no skipping
-  core::Int3 skipDims;
+  // SkipGrid::cls per level, or skipLevels == 0: no skipping.
+  const uint8_t* skip[3] = {nullptr, nullptr, nullptr};
+  core::Int3 skipDims[3];
+  int skipLevels = 0;
   int skipShift = 3;
+  int experiment = 0;  // TEMPORARY: A/B switch (VOLCAST_FAST_EXPERIMENT)
 };
 
 }  // namespace volcast::cpu

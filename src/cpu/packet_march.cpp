@@ -39,7 +39,8 @@ HWY_INLINE MF toF(hn::Mask<DI> m) {
 // The lanes' rays, loaded once per packet.
 struct Lanes {
   V3 o, d, toEye, toLight, half;
-  VF t0, t1, tBase, delta, dt;
+  V3 invD;  // 1 / d (infinite on an axis the ray does not move along)
+  VF t0, t1, tBase, delta, dt, invDt;
   MF live;
 };
 
@@ -56,66 +57,83 @@ HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt) {
   l.tBase = hn::Load(df, r.tBase);
   l.delta = hn::Load(df, r.delta);
   l.dt = hn::Set(df, dt);
+  l.invDt = hn::Set(df, 1.0f / dt);
+  const VF one = hn::Set(df, 1.0f);
+  l.invD = V3{hn::Div(one, l.d.x), hn::Div(one, l.d.y), hn::Div(one, l.d.z)};
   l.live = toF(hn::Ne(hn::Load(DI(), r.live), hn::Zero(DI())));
   return l;
 }
 
-// The skip class of each lane's sample (SkipGrid::cls of the leaf holding its cell).
-HWY_INLINE VI skipClass(const MarchInputs& in, const Cell& c, VI* leaf) {
+// The class at a node of one skip level (SkipGrid::cls), by 32-bit gathers of its byte.
+HWY_INLINE VI classAt(const MarchInputs& in, int level, VI x, VI y, VI z) {
   const DI di;
-  const VI z = hn::Zero(di);
-  const VI lx =
-      hn::Min(hn::ShiftRightSame(hn::Max(c.ix, z), in.skipShift), hn::Set(di, in.skipDims.x - 1));
-  const VI ly =
-      hn::Min(hn::ShiftRightSame(hn::Max(c.iy, z), in.skipShift), hn::Set(di, in.skipDims.y - 1));
-  const VI lz =
-      hn::Min(hn::ShiftRightSame(hn::Max(c.iz, z), in.skipShift), hn::Set(di, in.skipDims.z - 1));
-  leaf[0] = lx;
-  leaf[1] = ly;
-  leaf[2] = lz;
-  const VI idx = hn::Add(
-      hn::Mul(hn::Add(hn::Mul(lz, hn::Set(di, in.skipDims.y)), ly), hn::Set(di, in.skipDims.x)),
-      lx);
-  return hn::BitCast(di, hn::And(gatherWord(in.skip, idx), hn::Set(DU(), 0xFFu)));
+  const core::Int3 d = in.skipDims[level];
+  const VI idx = hn::Add(hn::Mul(hn::Add(hn::Mul(z, hn::Set(di, d.y)), y), hn::Set(di, d.x)), x);
+  return hn::BitCast(di, hn::And(gatherWord(in.skip[level], idx), hn::Set(DU(), 0xFFu)));
 }
 
-// One axis of the slab test against the lane's leaf box shrunk by delta (a leaf at the low or
-// high end of the grid reaches to infinity there: clamped cells fall into it).
-HWY_INLINE void leafSlab(VI leaf, int shift, int last, VF o, VF d, VF delta, VF& enter, VF& exit) {
+// The leaf (level-0 node) of each lane's sample: its clamped cell >> log2 B, clamped to the grid.
+HWY_INLINE void leafOf(const MarchInputs& in, const Cell& c, VI leaf[3]) {
+  const DI di;
+  const VI z = hn::Zero(di);
+  const core::Int3 d = in.skipDims[0];
+  leaf[0] = hn::Min(hn::ShiftRightSame(hn::Max(c.ix, z), in.skipShift), hn::Set(di, d.x - 1));
+  leaf[1] = hn::Min(hn::ShiftRightSame(hn::Max(c.iy, z), in.skipShift), hn::Set(di, d.y - 1));
+  leaf[2] = hn::Min(hn::ShiftRightSame(hn::Max(c.iz, z), in.skipShift), hn::Set(di, d.z - 1));
+}
+
+// One axis of the slab test against the lane's node box shrunk by delta. node: the node index
+// on this axis at the lane's level, side: log2 of the node side, last: the level's last index
+// (nodes at either end of the grid reach to infinity there: clamped cells fall into them).
+HWY_INLINE void nodeSlab(VI node, VI side, VI last, VF o, VF invD, VF delta, VF& enter, VF& exit) {
   const DF df;
   const DI di;
   const VF inf = hn::Set(df, 3.0e38f);
-  const VF lo0 = hn::ConvertTo(df, hn::ShiftLeftSame(leaf, shift));
-  const VF hi0 = hn::ConvertTo(df, hn::ShiftLeftSame(hn::Add(leaf, hn::Set(di, 1)), shift));
-  const VF lo = hn::IfThenElse(toF(hn::Eq(leaf, hn::Zero(di))), hn::Neg(inf), hn::Add(lo0, delta));
-  const VF hi = hn::IfThenElse(toF(hn::Eq(leaf, hn::Set(di, last))), inf, hn::Sub(hi0, delta));
-  const VF ta = hn::Div(hn::Sub(lo, o), d), tb = hn::Div(hn::Sub(hi, o), d);
-  const MF flat = hn::Eq(d, hn::Zero(df));  // p stays o exactly on this axis: no constraint
+  const VF lo0 = hn::ConvertTo(df, (node << side));
+  const VF hi0 = hn::ConvertTo(df, (hn::Add(node, hn::Set(di, 1)) << side));
+  const VF lo = hn::IfThenElse(toF(hn::Eq(node, hn::Zero(di))), hn::Neg(inf), hn::Add(lo0, delta));
+  const VF hi = hn::IfThenElse(toF(hn::Eq(node, last)), inf, hn::Sub(hi0, delta));
+  const VF ta = hn::Mul(hn::Sub(lo, o), invD), tb = hn::Mul(hn::Sub(hi, o), invD);
+  const MF flat = hn::IsInf(invD);  // p stays o exactly on this axis: no constraint
   enter = hn::Max(enter, hn::IfThenElse(flat, hn::Neg(inf), hn::Min(ta, tb)));
   exit = hn::Min(exit, hn::IfThenElse(flat, inf, hn::Max(ta, tb)));
 }
 
 // Why skipping is exact: every lane that takes sample k has it in a leaf of class != kNeeded
-// (checked on the very position the sample would be read at). Its later samples up to the exit
-// of that leaf's box shrunk by delta -- the rounding allowance of positions, far above the few
-// ulps by which a computed sample point and a slab parameter can be off -- lie in the same leaf
-// when sample k itself lies in the shrunk box; otherwise only sample k is skipped. DVR: those
-// samples have zero opacity and the reference composites nothing for them; MIP: they are below
-// every visible value, so the visible maximum (or the background) is unchanged; iso: they lie on
-// the side of the iso value of the lane's previous sample (checked), so no crossing is among
-// them, and the lane's previous sample becomes the last of them with that side.
-HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const Cell& c, const VI* leaf, VF t,
-                      MF act, int k) {
+// (checked on the very position the sample would be read at), and so in every coarser node
+// holding that leaf that is not kNeeded either. Its later samples up to the exit of the
+// coarsest such node's box shrunk by delta -- the rounding allowance of positions, far above the
+// few ulps by which a computed sample point and a slab parameter can be off -- lie in the same
+// node when sample k itself lies in the shrunk box; otherwise only sample k is skipped. DVR:
+// those samples have zero opacity and the reference composites nothing for them; MIP: they are
+// below every visible value, so the visible maximum (or the background) is unchanged; iso: they
+// lie on the side of the iso value of the lane's previous sample (checked), so no crossing is
+// among them, and the lane's previous sample becomes the last of them with that side.
+HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const VI leaf[3], VF t, MF act,
+                      int k) {
   const DF df;
+  const DI di;
+  VI level = hn::Zero(di);
+  for (int lv = 1; lv < in.skipLevels; ++lv) {  // the coarsest empty level per lane
+    const VI c = classAt(in, lv, hn::ShiftRightSame(leaf[0], lv), hn::ShiftRightSame(leaf[1], lv),
+                         hn::ShiftRightSame(leaf[2], lv));
+    const auto up = hn::And(hn::Ne(c, hn::Zero(di)), hn::Eq(level, hn::Set(di, lv - 1)));
+    level = hn::IfThenElse(up, hn::Set(di, lv), level);
+  }
+  const VI side = hn::Add(level, hn::Set(di, in.skipShift));
   VF enter = hn::Set(df, -3.0e38f), exit = hn::Set(df, 3.0e38f);
-  leafSlab(leaf[0], in.skipShift, in.skipDims.x - 1, l.o.x, l.d.x, l.delta, enter, exit);
-  leafSlab(leaf[1], in.skipShift, in.skipDims.y - 1, l.o.y, l.d.y, l.delta, enter, exit);
-  leafSlab(leaf[2], in.skipShift, in.skipDims.z - 1, l.o.z, l.d.z, l.delta, enter, exit);
-  (void)c;
-  const VF q = hn::Min(hn::Ceil(hn::Div(hn::Sub(exit, l.tBase), l.dt)), hn::Set(df, 1.0e9f));
-  const VI next = hn::Max(hn::ConvertTo(DI(), q), hn::Set(DI(), k + 1));
+  const VF o[3] = {l.o.x, l.o.y, l.o.z}, inv[3] = {l.invD.x, l.invD.y, l.invD.z};
+  for (int a = 0; a < 3; ++a) {
+    VI last = hn::Set(di, (&in.skipDims[0].x)[a] - 1);
+    for (int lv = 1; lv < in.skipLevels; ++lv)
+      last = hn::IfThenElse(hn::Eq(level, hn::Set(di, lv)),
+                            hn::Set(di, (&in.skipDims[lv].x)[a] - 1), last);
+    nodeSlab((leaf[a] >> level), side, last, o[a], inv[a], l.delta, enter, exit);
+  }
+  const VF q = hn::Min(hn::Ceil(hn::Mul(hn::Sub(exit, l.tBase), l.invDt)), hn::Set(df, 1.0e9f));
+  const VI next = hn::Max(hn::ConvertTo(di, q), hn::Set(di, k + 1));
   const MF inside = hn::Le(enter, t);
-  const VI jump = hn::IfThenElse(toI(inside), next, hn::Set(DI(), k + 1));
+  const VI jump = hn::IfThenElse(toI(inside), next, hn::Set(di, k + 1));
   return laneMin(jump, toI(act));
 }
 
@@ -134,7 +152,10 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   VI nextK = hn::Set(di, -2147483647), prevK = hn::Set(di, -2147483647);
   VI samples = hn::Zero(di), skipped = hn::Zero(di);
   MF done = hn::Not(l.live), crossed = hn::FirstN(df, 0);
-  const bool skipping = in.skip != nullptr;
+  const bool skipping = in.skipLevels > 0;
+  out.steps = 0;
+  out.painted = 0;
+  out.jumps = 0;
   bool checkSkip = true;  // DVR: only while the last samples composited nothing
 
   for (int s = 0; s < count && !hn::AllTrue(df, done); ++s) {
@@ -161,7 +182,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
                             hn::Add(l.o.y, hn::Mul(l.d.y, t)), hn::Add(l.o.z, hn::Mul(l.d.z, t)));
       if (skipping && checkSkip) {
         VI leaf[3];
-        const VI cls = skipClass(in, c, leaf);
+        leafOf(in, c, leaf);
+        const VI cls = classAt(in, 0, leaf[0], leaf[1], leaf[2]);
         auto can = hn::Ne(cls, hn::Zero(di));
         if (kKind == kIso) {  // a lane whose previous sample is on the other side must look
           const auto below = hn::Eq(cls, hn::Set(di, SkipGrid::kSkipBelow));
@@ -171,7 +193,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           can = hn::And(can, hn::Or(hn::Not(consecutive), sameSide));
         }
         if (hn::AllTrue(di, hn::Or(can, hn::Not(toI(act))))) {
-          int next = skipTo(in, l, c, leaf, t, act, k);
+          int next = skipTo(in, l, leaf, t, act, k);
+          ++out.jumps;
           const auto pending = hn::And(toI(hn::AndNot(done, valid)), hn::Gt(kb, kv));
           if (!hn::AllFalse(di, pending)) next = std::min(next, laneMin(kb, pending));
           const auto a = toI(act);
@@ -189,15 +212,18 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
         }
       }
       samples = hn::Add(samples, hn::IfThenElseZero(toI(act), hn::Set(di, 1)));
+      ++out.steps;
       if (kKind == kDvrFlat || kKind == kDvrShaded) {
         CellRows r;
         readCell<T, kKind == kDvrShaded>(in, c, r);
         const TableAt at = tableAt(in, r.value);
-        const VF alpha = tableChannel(in, at, 3);
+        const EntryPair alphas = tableEntries(in, at, 3);
+        const VF alpha = lerp(alphas.a, alphas.b, at.f);
         const MF paint = hn::And(act, hn::Gt(alpha, zero));
         checkSkip = hn::AllFalse(df, paint);
+        out.painted += int(hn::CountTrue(df, paint));
         if (!checkSkip) {
-          V3 rgb{tableChannel(in, at, 0), tableChannel(in, at, 1), tableChannel(in, at, 2)};
+          V3 rgb = tableColour(in, at, alphas);
           if (kKind == kDvrShaded) {
             const V3 g = gradient<T>(in, c, r);
             rgb = blinnPhong(in, rgb, alpha, g, l.toEye, l.toLight, l.half);

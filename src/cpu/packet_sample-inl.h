@@ -195,12 +195,38 @@ HWY_INLINE TableAt tableAt(const MarchInputs& in, VF v) {
   const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, in.tableSize - 2));
   return TableAt{hn::ShiftLeft<2>(i), hn::Sub(x, hn::ConvertTo(df, i))};
 }
-HWY_INLINE VF tableChannel(const MarchInputs& in, const TableAt& at, int channel) {
+// One channel of the two table entries around the lookup.
+struct EntryPair {
+  VF a, b;
+};
+HWY_INLINE EntryPair tableEntries(const MarchInputs& in, const TableAt& at, int channel) {
   const DF df;
   const float* t = &in.table[0].x + channel;
-  const VF a = hn::GatherIndex(df, t, at.i4);
-  const VF b = hn::GatherIndex(df, t, hn::Add(at.i4, hn::Set(DI(), 4)));
-  return lerp(a, b, at.f);
+  return EntryPair{hn::GatherIndex(df, t, at.i4),
+                   hn::GatherIndex(df, t, hn::Add(at.i4, hn::Set(DI(), 4)))};
+}
+
+// The premultiplied rgb at the lookup from the packed colours (PackedColours): each entry's
+// straight colour times its exact alpha, then lerped as core::lookupTable lerps.
+HWY_INLINE V3 tableColour(const MarchInputs& in, const TableAt& at, const EntryPair& alpha) {
+  const DF df;
+  const DI di;
+  const VI i = hn::ShiftRight<2>(at.i4);
+  const VU wa = hn::GatherIndex(DU(), in.packedRgb, i);
+  const VU wb = hn::GatherIndex(DU(), in.packedRgb, hn::Add(i, hn::Set(di, 1)));
+  const VU m11 = hn::Set(DU(), 0x7FFu);
+  const VF a = hn::Mul(alpha.a, hn::Set(df, 1.0f / 2047.0f));
+  const VF b = hn::Mul(alpha.b, hn::Set(df, 1.0f / 2047.0f));
+  auto code = [&](VU w, int c) {
+    const VU q = c == 0 ? hn::And(w, m11)
+                        : (c == 1 ? hn::And(hn::ShiftRight<11>(w), m11) : hn::ShiftRight<22>(w));
+    return hn::ConvertTo(df, hn::BitCast(di, q));
+  };
+  const VF twice = hn::Set(df, 2047.0f / 1023.0f);  // blue has half the codes
+  return V3{
+      lerp(hn::Mul(code(wa, 0), a), hn::Mul(code(wb, 0), b), at.f),
+      lerp(hn::Mul(code(wa, 1), a), hn::Mul(code(wb, 1), b), at.f),
+      lerp(hn::Mul(hn::Mul(code(wa, 2), twice), a), hn::Mul(hn::Mul(code(wb, 2), twice), b), at.f)};
 }
 
 // core::blinnPhong (two-sided; flat regions get ambient + diffuse).

@@ -8,7 +8,9 @@
 //   kSkipAbove: iso mode: every value here is above the iso value.
 // A sample at index-space point p reads the cell floor(p) (clamped to the volume), and the cell's
 // eight voxels lie in the leaf (floor(p) >> log2 B) (clamped to the leaf grid), whose range
-// holds them (MinMaxOctree), so the class of that leaf is the class of the sample.
+// holds them (MinMaxOctree), so the class of that leaf is the class of the sample. The same holds
+// for the octree's coarser levels (a node's range is the union of its leaves'), which the grid
+// keeps up to kLevels: a packet in a large empty node jumps over all of it at once.
 #pragma once
 
 #include <cstdint>
@@ -22,12 +24,14 @@ namespace volcast::cpu {
 
 struct SkipGrid {
   static constexpr uint8_t kNeeded = 0, kSkipBelow = 1, kSkipAbove = 2;
-  std::vector<uint8_t> cls;  // x-fastest over the leaves, plus 3 bytes for 32-bit loads
-  core::Int3 dims;           // leaves per axis
+  static constexpr int kLevels = 3;
+  // Per level (0: the leaves), x-fastest over the nodes, plus 3 bytes for 32-bit loads.
+  std::vector<uint8_t> cls[kLevels];
+  core::Int3 dims[kLevels];  // nodes per axis
+  int levels = 0;            // levels held (fewer when the octree has fewer)
   int shift = 0;             // log2 of the leaf side B
-  int leafSide = 0;
-  bool usable = false;   // false: B is not a power of two (the fast path then skips nothing)
-  size_t skippable = 0;  // leaves whose class is not kNeeded
+  bool usable = false;       // false: B is not a power of two (the fast path then skips nothing)
+  size_t skippable = 0;      // leaves whose class is not kNeeded
 
   // Rebuilds cls for this table (the octree's level 0 against the range table).
   void build(const accel::MinMaxOctree& tree, const accel::OpacityRangeTable& table, float isoValue,

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# volcast's CPU backend against VTK's CPU ray caster (issue 12), in one run:
+#   bench/cpu/cpu_vs_vtk.sh [BUILD_DIR] [OUT_DIR] [REPS] [MODES]
+# writes the 256^3 u8 12-Gaussian field (testing::gaussianField) to OUT_DIR/gaussian256.raw, then
+# per mode renders it with VTK's vtkFixedPointVolumeRayCastMapper (bench/cpu/vtk_peer.py, Debian
+# python3-vtk9 offscreen under xvfb-run) and with volcast (bench_cpu_peer_bench): same volume,
+# camera, TF, 512^2, sample distances 1.28 / 1.0 / 0.5 voxels, 2 threads and 1; VTK and volcast
+# alternate mode by mode so that a change of machine load hits both. Then
+# bench/cpu/vtk_ratio.py writes OUT_DIR/ratio.md and ratio.json (VTK ms / volcast ms).
+# Needs: xvfb-run, /usr/bin/python3 with vtk (apt-get install python3-vtk9 xvfb).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+BUILD=${1:-build/release}
+OUT=${2:-bench-out/cpu-vs-vtk}
+REPS=${3:-7}
+MODES=${4:-dvr,dvr-shaded,mip,iso}
+STEPS=1.28,1.0,0.5
+THREADS=2,1
+mkdir -p "$OUT"
+{
+  echo "# $(date -u +%Y-%m-%dT%H:%M:%SZ) $0 $*"
+  echo "commit: $(git rev-parse HEAD 2>/dev/null || echo unknown)"
+  echo "uptime: $(uptime)"
+  lscpu | grep -E "Model name|^CPU\(s\)|MHz|L[123]"
+  echo "vtk: $(/usr/bin/python3 -c 'from vtkmodules.vtkCommonCore import vtkVersion; print(vtkVersion.GetVTKVersion())' 2>/dev/null)"
+} > "$OUT/machine.txt"
+"$BUILD/bin/bench_cpu_peer_bench" --write-raw "$OUT/gaussian256.raw"
+for mode in ${MODES//,/ }; do
+  echo "== $mode ($(uptime | sed 's/.*load/load/'))"
+  xvfb-run -a -s "-screen 0 1024x768x24" /usr/bin/python3 bench/cpu/vtk_peer.py \
+    --raw "$OUT/gaussian256.raw" --modes "$mode" --steps $STEPS --threads $THREADS \
+    --reps "$REPS" --json "$OUT/vtk-$mode.json" 2>&1 | grep -v "^$" | tee -a "$OUT/vtk.log"
+  "$BUILD/bin/bench_cpu_peer_bench" --raw "$OUT/gaussian256.raw" --modes "$mode" --steps $STEPS \
+    --threads $THREADS --paths fast,reference --ess conservative --reps "$REPS" \
+    --json "$OUT/volcast-$mode.json" | tee -a "$OUT/volcast.log"
+done
+echo "uptime after: $(uptime)" >> "$OUT/machine.txt"
+/usr/bin/python3 bench/cpu/vtk_ratio.py "$OUT"
