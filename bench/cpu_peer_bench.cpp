@@ -165,10 +165,10 @@ int main(int argc, char** argv) {
     const std::array<float, 3> dir = a.view == "x"   ? std::array<float, 3>{d, 0, 0}
                                      : a.view == "y" ? std::array<float, 3>{0, d, 0}
                                                      : std::array<float, 3>{s, s * 0.8f, s * 1.2f};
-    camera = Camera::lookAt({c[0] - dir[0], c[1] - dir[1], c[2] - dir[2]}, c,
-                            a.view == "y" ? std::array<float, 3>{0, 0, 1}
-                                          : std::array<float, 3>{0, 1, 0},
-                            camera.fovYDegrees);
+    camera = Camera::lookAt(
+        {c[0] - dir[0], c[1] - dir[1], c[2] - dir[2]}, c,
+        a.view == "y" ? std::array<float, 3>{0, 0, 1} : std::array<float, 3>{0, 1, 0},
+        camera.fovYDegrees);
   }
   const TransferFunction tf = testing::peerTransferFunction();
   std::printf("volcast: %d^3 u8 gaussian field, %dx%d, peer TF and camera, termination %.4f\n", a.n,

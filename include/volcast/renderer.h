@@ -26,9 +26,9 @@ struct RenderStats {
   std::string backend;         // "cpu" or "cuda"
   std::string device;          // CPU model / GPU name
   int threads = 0;
-  std::string cpuPath;
-  double laneUtilisation = 0;  // CPU fast path: samples / (SIMD steps x lanes)       // CPU backend: "fast (avx3)", "reference", "reference (fast: why not)"
-  StreamingStats streaming;  // the GPU pipeline's stages, copies and per-unit timeline
+  std::string cpuPath;  // CPU backend: "fast (AVX3)" (the SIMD target), "reference", or why not
+  double laneUtilisation = 0;  // CPU fast path: samples / (SIMD steps x lanes)
+  StreamingStats streaming;    // the GPU pipeline's stages, copies and per-unit timeline
 };
 
 class Renderer {
