@@ -218,6 +218,7 @@ int main(int argc, char** argv) {
                             {"ms_median", ms},
                             {"ms_all", wall},
                             {"cpu_ms_median", median(cpu)},
+                            {"cpu_ms_all", cpu},
                             {"stage1_ms_median", median(stage1)},
                             {"stage2_ms_median", ms2},
                             {"samples", s.samples},

@@ -176,10 +176,11 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
   MarchInputs in;
   in.voxels = pv.base();
   in.type = int(pv.type());
-  in.elementBytes = pv.elementBytes();
-  in.strideY = int(pv.strideY());
-  in.strideZ = int(pv.strideZ());
-  in.offsetBias = int(pv.byteOffset(-1, 0, 0));
+  in.xBytes = int(pv.strideX());
+  in.yBytes = int(pv.strideY());
+  in.zBytes = int(pv.strideZ());
+  const bool paired = pv.layout() == PaddedVolume::Layout::PairedRows;
+  in.bias = int(paired ? pv.byteOffset(0, 0, 0) : pv.byteOffset(-1, 0, 0));
   in.dims = pv.dims();
   in.scale = sampleScale(pv.type());
   in.table = ff.table;

@@ -54,11 +54,12 @@ struct PackedColours {
 
 // Everything one frame's march reads besides the rays.
 struct MarchInputs {
-  const uint8_t* voxels = nullptr;  // PaddedVolume::base()
-  int type = 0;                     // VoxelType as int
-  int elementBytes = 1;
-  int strideY = 0, strideZ = 0;  // elements
-  int offsetBias = 0;            // bytes: PaddedVolume::byteOffset(-1, 0, 0)
+  const uint8_t* voxels = nullptr;         // PaddedVolume::base()
+  int type = 0;                            // VoxelType as int (u8: PairedRows, others Linear)
+  int xBytes = 1, yBytes = 0, zBytes = 0;  // PaddedVolume strides
+  // A cell's base offset is z * zBytes + y * yBytes + x * xBytes + bias: Linear, the voxel
+  // (x - 1, y, z); PairedRows, the pair (x, y, z).
+  int bias = 0;
   core::Int3 dims;
   float scale = 1;  // sampleScale(type)
   const core::Vec4* table = nullptr;

@@ -1,7 +1,7 @@
 // Per target (Highway): rows of voxels for a packet of samples, from the padded volume by
 // 32-bit gathers at byte offsets. A "quad" is the four voxels x - 1 .. x + 2 of a row (a sample
-// and its x-gradient), a "pair" the two voxels x, x + 1 (a sample); offsets address voxel x - 1.
-// Values come out as the reference sampler reads them: float(voxel) * scale.
+// and its x-gradient), a "pair" the two voxels x, x + 1 (a sample); Rows<T> offsets address voxel
+// x - 1. Values come out as the reference sampler reads them: float(voxel) * scale.
 // Included by packet_march.cpp once per target (the usual Highway include guard).
 #if defined(VOLCAST_CPU_PACKET_FETCH_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef VOLCAST_CPU_PACKET_FETCH_INL_H_
@@ -36,22 +36,27 @@ HWY_INLINE VF toFloat(VI v, VF scale) {
   return hn::Mul(hn::ConvertTo(DF(), v), scale);
 }
 
+// Byte i (u8), half i (16-bit) or the word (f32) of gathered words, as float * scale.
+HWY_INLINE VF byteOf(VU w, int i, VF s) {
+  const VU v = i == 3 ? hn::ShiftRightSame(w, 24)
+                      : hn::And(hn::ShiftRightSame(w, 8 * i), hn::Set(DU(), 0xFFu));
+  return toFloat(v, s);
+}
+
 template <class T>
 struct Rows;
 
 template <>
 struct Rows<uint8_t> {
   static HWY_INLINE void quad(const uint8_t* base, VI off, VF s, VF q[4]) {
-    const VU w = gatherWord(base, off), m = hn::Set(DU(), 0xFFu);
-    q[0] = toFloat(hn::And(w, m), s);
-    q[1] = toFloat(hn::And(hn::ShiftRight<8>(w), m), s);
-    q[2] = toFloat(hn::And(hn::ShiftRight<16>(w), m), s);
-    q[3] = toFloat(hn::ShiftRight<24>(w), s);
+    const VU w = gatherWord(base, off);
+    for (int i = 0; i < 4; ++i)
+      q[i] = byteOf(w, i, s);
   }
   static HWY_INLINE void pair(const uint8_t* base, VI off, VF s, VF& a, VF& b) {
-    const VU w = gatherWord(base, off), m = hn::Set(DU(), 0xFFu);
-    a = toFloat(hn::And(hn::ShiftRight<8>(w), m), s);
-    b = toFloat(hn::And(hn::ShiftRight<16>(w), m), s);
+    const VU w = gatherWord(base, off);
+    a = byteOf(w, 1, s);
+    b = byteOf(w, 2, s);
   }
 };
 
@@ -100,6 +105,69 @@ struct Rows<float> {
   static HWY_INLINE void pair(const uint8_t* base, VI off, VF s, VF& a, VF& b) {
     a = at(base, off, 4, s);
     b = at(base, off, 8, s);
+  }
+};
+
+// The two layouts of PaddedVolume, each giving a cell's rows to the sampling code: the face of
+// the cell at one slice (rows y and y + 1 at x and x + 1), the same rows at x - 1 .. x + 2, and
+// the rows y - 1 and y + 2 at x and x + 1. `off` is the cell's base offset (MarchInputs::bias).
+
+// Linear (16- and 32-bit voxels): off addresses voxel (x - 1, y, z).
+template <class T>
+struct LinearRows {
+  VI dy;
+  const uint8_t* base;
+  VF s;
+  HWY_INLINE void face(VI off, VF& a0, VF& b0, VF& a1, VF& b1) const {
+    Rows<T>::pair(base, off, s, a0, b0);
+    Rows<T>::pair(base, hn::Add(off, dy), s, a1, b1);
+  }
+  HWY_INLINE void faceQuads(VI off, VF q0[4], VF q1[4]) const {
+    Rows<T>::quad(base, off, s, q0);
+    Rows<T>::quad(base, hn::Add(off, dy), s, q1);
+  }
+  HWY_INLINE void rowBelow(VI off, VF& a, VF& b) const {
+    Rows<T>::pair(base, hn::Sub(off, dy), s, a, b);
+  }
+  HWY_INLINE void rowTwoAbove(VI off, VF& a, VF& b) const {
+    Rows<T>::pair(base, hn::Add(off, hn::Add(dy, dy)), s, a, b);
+  }
+};
+
+// PairedRows (u8): off addresses the pair (x, y, z); a word holds
+// v(x, y), v(x, y + 1), v(x + 1, y), v(x + 1, y + 1).
+struct PairedRows {
+  VI dy;
+  const uint8_t* base;
+  VF s;
+  HWY_INLINE void face(VI off, VF& a0, VF& b0, VF& a1, VF& b1) const {
+    const VU w = gatherWord(base, off);
+    a0 = byteOf(w, 0, s);
+    a1 = byteOf(w, 1, s);
+    b0 = byteOf(w, 2, s);
+    b1 = byteOf(w, 3, s);
+  }
+  HWY_INLINE void faceQuads(VI off, VF q0[4], VF q1[4]) const {
+    const VI two = hn::Set(DI(), 2);
+    const VU lo = gatherWord(base, hn::Sub(off, two)), hi = gatherWord(base, hn::Add(off, two));
+    q0[0] = byteOf(lo, 0, s);
+    q1[0] = byteOf(lo, 1, s);
+    q0[1] = byteOf(lo, 2, s);
+    q1[1] = byteOf(lo, 3, s);
+    q0[2] = byteOf(hi, 0, s);
+    q1[2] = byteOf(hi, 1, s);
+    q0[3] = byteOf(hi, 2, s);
+    q1[3] = byteOf(hi, 3, s);
+  }
+  HWY_INLINE void rowBelow(VI off, VF& a, VF& b) const {  // the pair row y - 1: its first row
+    const VU w = gatherWord(base, hn::Sub(off, dy));
+    a = byteOf(w, 0, s);
+    b = byteOf(w, 2, s);
+  }
+  HWY_INLINE void rowTwoAbove(VI off, VF& a, VF& b) const {  // the pair row y + 1: its second row
+    const VU w = gatherWord(base, hn::Add(off, dy));
+    a = byteOf(w, 1, s);
+    b = byteOf(w, 3, s);
   }
 };
 

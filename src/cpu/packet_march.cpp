@@ -7,6 +7,7 @@
 // those leaves (see the exactness argument at skipTo).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "cpu/packet_march.cpp"
+#include <hwy/cache_control.h>
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
@@ -137,7 +138,30 @@ HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const VI leaf[3], V
   return laneMin(jump, toI(act));
 }
 
-template <class T, int kKind>
+// Prefetches the cells kPrefetchSteps lattice steps ahead for four of the packet's lanes (its
+// first and last, two between): a ray that crosses slices leaves the hardware prefetchers
+// behind. Measured (NOTES.md): 10-16 % off a frame; 3, 6 or 12 steps ahead make no difference.
+constexpr float kPrefetchSteps = 6;
+HWY_INLINE void prefetchAhead(const MarchInputs& in, const Lanes& l, VF t, VF ahead) {
+  const DI di;
+  const VF ta = hn::Add(t, ahead);
+  const VI x = hn::ConvertTo(di, hn::Add(l.o.x, hn::Mul(l.d.x, ta)));
+  const VI y = hn::ConvertTo(di, hn::Add(l.o.y, hn::Mul(l.d.y, ta)));
+  const VI z = hn::ConvertTo(di, hn::Add(l.o.z, hn::Mul(l.d.z, ta)));
+  const VI off =
+      hn::Add(hn::Add(hn::Mul(z, hn::Set(di, in.zBytes)), hn::Mul(y, hn::Set(di, in.yBytes))),
+              hn::Add(hn::Mul(x, hn::Set(di, in.xBytes)), hn::Set(di, in.bias)));
+  alignas(64) int32_t o[kMaxLanes];
+  hn::Store(off, di, o);
+  const uintptr_t base = reinterpret_cast<uintptr_t>(in.voxels);
+  const int last = int(hn::Lanes(di)) - 1;
+  for (const int j : {0, last / 3, 2 * last / 3, last}) {
+    hwy::Prefetch(reinterpret_cast<const uint8_t*>(base + uintptr_t(int64_t(o[j]))));
+    hwy::Prefetch(reinterpret_cast<const uint8_t*>(base + uintptr_t(int64_t(o[j]) + in.zBytes)));
+  }
+}
+
+template <class L, int kKind>
 HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
                             const core::RaySegment* segs, int count, PacketState& out) {
   const DF df;
@@ -153,6 +177,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   VI samples = hn::Zero(di), skipped = hn::Zero(di);
   MF done = hn::Not(l.live), crossed = hn::FirstN(df, 0);
   const bool skipping = in.skipLevels > 0;
+  const VF prefetchDistance = hn::Set(df, kPrefetchSteps * m.dt);
   out.steps = 0;
   out.painted = 0;
   out.jumps = 0;
@@ -211,11 +236,12 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           continue;
         }
       }
+      prefetchAhead(in, l, t, prefetchDistance);
       samples = hn::Add(samples, hn::IfThenElseZero(toI(act), hn::Set(di, 1)));
       ++out.steps;
       if (kKind == kDvrFlat || kKind == kDvrShaded) {
         CellRows r;
-        readCell<T, kKind == kDvrShaded>(in, c, r);
+        readCell<L, kKind == kDvrShaded>(in, c, r);
         const TableAt at = tableAt(in, r.value);
         const EntryPair alphas = tableEntries(in, at, 3);
         const VF alpha = lerp(alphas.a, alphas.b, at.f);
@@ -225,7 +251,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
         if (!checkSkip) {
           V3 rgb = tableColour(in, at, alphas);
           if (kKind == kDvrShaded) {
-            const V3 g = gradient<T>(in, c, r);
+            const V3 g = gradient<L>(in, c, r);
             rgb = blinnPhong(in, rgb, alpha, g, l.toEye, l.toLight, l.half);
           }
           const VF w = hn::Sub(one, aa);  // core::compositeFrontToBack
@@ -237,11 +263,11 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
         }
       } else if (kKind == kMip) {
         CellRows r;
-        readCell<T, false>(in, c, r);
+        readCell<L, false>(in, c, r);
         maxV = hn::IfThenElse(act, hn::Max(maxV, r.value), maxV);
       } else {
         CellRows r;
-        readCell<T, false>(in, c, r);
+        readCell<L, false>(in, c, r);
         const VF v = r.value;
         const auto consecutive = toF(hn::Eq(prevK, hn::Sub(kv, hn::Set(di, 1))));
         const MF flips = hn::Xor(hn::Lt(prevV, iso), hn::Lt(v, iso));
@@ -274,17 +300,17 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   hn::Store(crossTb, df, out.tb);
 }
 
-template <class T>
-void marchType(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,
-               int count, PacketState& out) {
+template <class L>
+void marchLayout(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,
+                 int count, PacketState& out) {
   switch (in.march.mode) {
     case core::Mode::Dvr:
-      if (in.march.shading.enabled) return marchKind<T, kDvrShaded>(in, rays, segs, count, out);
-      return marchKind<T, kDvrFlat>(in, rays, segs, count, out);
+      if (in.march.shading.enabled) return marchKind<L, kDvrShaded>(in, rays, segs, count, out);
+      return marchKind<L, kDvrFlat>(in, rays, segs, count, out);
     case core::Mode::Mip:
-      return marchKind<T, kMip>(in, rays, segs, count, out);
+      return marchKind<L, kMip>(in, rays, segs, count, out);
     case core::Mode::Iso:
-      return marchKind<T, kIso>(in, rays, segs, count, out);
+      return marchKind<L, kIso>(in, rays, segs, count, out);
   }
 }
 
@@ -292,13 +318,14 @@ void marchPacket(const MarchInputs& in, const PacketRays& rays, const core::RayS
                  int count, PacketState& out) {
   switch (in.type) {
     case 0:
-      return marchType<uint8_t>(in, rays, segs, count, out);
+      if (in.xBytes == 1) return marchLayout<LinearRows<uint8_t>>(in, rays, segs, count, out);
+      return marchLayout<PairedRows>(in, rays, segs, count, out);
     case 1:
-      return marchType<uint16_t>(in, rays, segs, count, out);
+      return marchLayout<LinearRows<uint16_t>>(in, rays, segs, count, out);
     case 2:
-      return marchType<int16_t>(in, rays, segs, count, out);
+      return marchLayout<LinearRows<int16_t>>(in, rays, segs, count, out);
     default:
-      return marchType<float>(in, rays, segs, count, out);
+      return marchLayout<LinearRows<float>>(in, rays, segs, count, out);
   }
 }
 

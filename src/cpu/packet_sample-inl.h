@@ -40,7 +40,7 @@ struct Cell {
   VF fx, fy, fz;  // floor(p)
   VI ix, iy, iz;  // clamped cell
   VF wx, wy, wz;  // p - floor(p)
-  VI off;         // byte offset of voxel (ix - 1, iy, iz)
+  VI off;         // the cell's base offset in the padded volume (see the layouts)
 };
 
 HWY_INLINE Cell cellAt(const MarchInputs& in, VF px, VF py, VF pz) {
@@ -59,10 +59,9 @@ HWY_INLINE Cell cellAt(const MarchInputs& in, VF px, VF py, VF pz) {
   c.ix = hn::Min(hn::Max(hn::ConvertTo(di, c.fx), lo), hn::Set(di, in.dims.x - 1));
   c.iy = hn::Min(hn::Max(hn::ConvertTo(di, c.fy), lo), hn::Set(di, in.dims.y - 1));
   c.iz = hn::Min(hn::Max(hn::ConvertTo(di, c.fz), lo), hn::Set(di, in.dims.z - 1));
-  const VI e = hn::Add(
-      hn::Add(hn::Mul(c.iz, hn::Set(di, in.strideZ)), hn::Mul(c.iy, hn::Set(di, in.strideY))),
-      c.ix);
-  c.off = hn::Add(hn::Mul(e, hn::Set(di, in.elementBytes)), hn::Set(di, in.offsetBias));
+  const VI zy =
+      hn::Add(hn::Mul(c.iz, hn::Set(di, in.zBytes)), hn::Mul(c.iy, hn::Set(di, in.yBytes)));
+  c.off = hn::Add(hn::Add(zy, hn::Mul(c.ix, hn::Set(di, in.xBytes))), hn::Set(di, in.bias));
   return c;
 }
 
@@ -75,44 +74,35 @@ struct CellRows {
   VF value;
 };
 
-template <class T, bool kQuads>
+// The layout's row reader for this frame.
+template <class L>
+HWY_INLINE L rowsOf(const MarchInputs& in) {
+  return L{hn::Set(DI(), in.yBytes), in.voxels, hn::Set(DF(), in.scale)};
+}
+
+template <class L, bool kQuads>
 HWY_INLINE void readCell(const MarchInputs& in, const Cell& c, CellRows& r) {
-  const DI di;
-  const VF s = hn::Set(DF(), in.scale);
-  const VI dy = hn::Set(di, in.strideY * in.elementBytes);
-  const VI dz = hn::Set(di, in.strideZ * in.elementBytes);
-  const VI o10 = hn::Add(c.off, dy), o01 = hn::Add(c.off, dz), o11 = hn::Add(o10, dz);
+  const L rows = rowsOf<L>(in);
+  const VI o1 = hn::Add(c.off, hn::Set(DI(), in.zBytes));
   if (kQuads) {
-    Rows<T>::quad(in.voxels, c.off, s, r.q00);
-    Rows<T>::quad(in.voxels, o10, s, r.q10);
-    Rows<T>::quad(in.voxels, o01, s, r.q01);
-    Rows<T>::quad(in.voxels, o11, s, r.q11);
+    rows.faceQuads(c.off, r.q00, r.q10);
+    rows.faceQuads(o1, r.q01, r.q11);
     r.r00 = lerp(r.q00[1], r.q00[2], c.wx);
     r.r10 = lerp(r.q10[1], r.q10[2], c.wx);
     r.r01 = lerp(r.q01[1], r.q01[2], c.wx);
     r.r11 = lerp(r.q11[1], r.q11[2], c.wx);
   } else {
-    VF a, b;
-    Rows<T>::pair(in.voxels, c.off, s, a, b);
-    r.r00 = lerp(a, b, c.wx);
-    Rows<T>::pair(in.voxels, o10, s, a, b);
-    r.r10 = lerp(a, b, c.wx);
-    Rows<T>::pair(in.voxels, o01, s, a, b);
-    r.r01 = lerp(a, b, c.wx);
-    Rows<T>::pair(in.voxels, o11, s, a, b);
-    r.r11 = lerp(a, b, c.wx);
+    VF a0, b0, a1, b1;
+    rows.face(c.off, a0, b0, a1, b1);
+    r.r00 = lerp(a0, b0, c.wx);
+    r.r10 = lerp(a1, b1, c.wx);
+    rows.face(o1, a0, b0, a1, b1);
+    r.r01 = lerp(a0, b0, c.wx);
+    r.r11 = lerp(a1, b1, c.wx);
   }
   r.y0 = lerp(r.r00, r.r10, c.wy);
   r.y1 = lerp(r.r01, r.r11, c.wy);
   r.value = lerp(r.y0, r.y1, c.wz);
-}
-
-// A row at p.x, read as a pair at the given byte offset.
-template <class T>
-HWY_INLINE VF rowAt(const MarchInputs& in, VI off, VF wx) {
-  VF a, b;
-  Rows<T>::pair(in.voxels, off, hn::Set(DF(), in.scale), a, b);
-  return lerp(a, b, wx);
 }
 
 // p + 1 on an axis may round up to the next integer (then its weight is exactly 0 and only the
@@ -134,13 +124,12 @@ HWY_INLINE VF minusOne(VF p) {
 
 // core::centralGradient: six trilinear samples one voxel apart, from the cell's quads and eight
 // more rows; each S(p +- e) interpolated exactly as DenseGrid::sample interpolates it.
-template <class T>
+template <class L>
 HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) {
-  const DI di;
-  const VI dy = hn::Set(di, in.strideY * in.elementBytes);
-  const VI dz = hn::Set(di, in.strideZ * in.elementBytes);
-  // x: rows of the cell; S(p + ex) from voxels x + 1, x + 2 (or x + 2 alone), S(p - ex) from x - 1,
-  // x.
+  const L rows = rowsOf<L>(in);
+  const VI dz = hn::Set(DI(), in.zBytes);
+  // x: rows of the cell; S(p + ex) from voxels x + 1, x + 2 (or x + 2 alone), S(p - ex) from
+  // x - 1, x.
   const PlusOne xp = plusOne(c.px, c.fx);
   const VF wxm = minusOne(c.px);
   auto xPlus = [&](const VF* q) {
@@ -152,20 +141,27 @@ HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) 
   const VF sxm = lerp(lerp(xMinus(r.q00), xMinus(r.q10), c.wy),
                       lerp(xMinus(r.q01), xMinus(r.q11), c.wy), c.wz);
   // y: rows y - 1 and y + 2 at z and z + 1.
-  const VF ym0 = rowAt<T>(in, hn::Sub(c.off, dy), c.wx);
-  const VF yp0 = rowAt<T>(in, hn::Add(c.off, hn::Add(dy, dy)), c.wx);
-  const VF ym1 = rowAt<T>(in, hn::Add(hn::Sub(c.off, dy), dz), c.wx);
-  const VF yp1 = rowAt<T>(in, hn::Add(hn::Add(c.off, hn::Add(dy, dy)), dz), c.wx);
+  VF a, b;
+  const VI o1 = hn::Add(c.off, dz);
+  rows.rowBelow(c.off, a, b);
+  const VF ym0 = lerp(a, b, c.wx);
+  rows.rowTwoAbove(c.off, a, b);
+  const VF yp0 = lerp(a, b, c.wx);
+  rows.rowBelow(o1, a, b);
+  const VF ym1 = lerp(a, b, c.wx);
+  rows.rowTwoAbove(o1, a, b);
+  const VF yp1 = lerp(a, b, c.wx);
   const PlusOne yq = plusOne(c.py, c.fy);
   const VF syp = lerp(lerp(hn::IfThenElse(yq.shifted, yp0, r.r10), yp0, yq.w),
                       lerp(hn::IfThenElse(yq.shifted, yp1, r.r11), yp1, yq.w), c.wz);
   const VF wym = minusOne(c.py);
   const VF sym = lerp(lerp(ym0, r.r00, wym), lerp(ym1, r.r01, wym), c.wz);
-  // z: rows z - 1 and z + 2 at y and y + 1.
-  const VF zm0 = rowAt<T>(in, hn::Sub(c.off, dz), c.wx);
-  const VF zm1 = rowAt<T>(in, hn::Sub(hn::Add(c.off, dy), dz), c.wx);
-  const VF zp0 = rowAt<T>(in, hn::Add(c.off, hn::Add(dz, dz)), c.wx);
-  const VF zp1 = rowAt<T>(in, hn::Add(hn::Add(c.off, dy), hn::Add(dz, dz)), c.wx);
+  // z: the faces at z - 1 and z + 2.
+  VF a1, b1;
+  rows.face(hn::Sub(c.off, dz), a, b, a1, b1);
+  const VF zm0 = lerp(a, b, c.wx), zm1 = lerp(a1, b1, c.wx);
+  rows.face(hn::Add(o1, dz), a, b, a1, b1);
+  const VF zp0 = lerp(a, b, c.wx), zp1 = lerp(a1, b1, c.wx);
   const PlusOne zq = plusOne(c.pz, c.fz);
   const VF zUp = lerp(zp0, zp1, c.wy);
   const VF szp = lerp(hn::IfThenElse(zq.shifted, zUp, r.y1), zUp, zq.w);

@@ -14,7 +14,8 @@ namespace volcast::cpu {
 namespace {
 
 constexpr size_t kHugePage = size_t(2) << 20;
-constexpr size_t kSlack = 64;  // past the last element: no gather ever reads it, but be safe
+constexpr size_t kSlack = 64;  // past the last element: no gather reads it, but be safe
+constexpr int64_t kA = PaddedVolume::kApron;
 
 int bytesOf(VoxelType t) {
   return t == VoxelType::U8 ? 1 : (t == VoxelType::F32 ? 4 : 2);
@@ -22,9 +23,22 @@ int bytesOf(VoxelType t) {
 
 uint64_t paddedBytes(const Volume& v) {
   const Dims d = v.dims();
-  const uint64_t a = 2 * PaddedVolume::kApron;
-  return (uint64_t(d.x) + a) * (uint64_t(d.y) + a) * (uint64_t(d.z) + a) * bytesOf(v.type()) +
+  const uint64_t rows = v.type() == VoxelType::U8 ? 2 : 1;  // PairedRows stores each row twice
+  return (uint64_t(d.x) + 2 * kA) * (uint64_t(d.y) + 2 * kA) * (uint64_t(d.z) + 2 * kA) *
+             bytesOf(v.type()) * rows +
          kSlack;
+}
+
+// One padded row of the source: the clamped row y, z with its x apron repeated, eb bytes each,
+// written every `step` bytes from out.
+void copyRow(const uint8_t* src, const Dims& d, int64_t y, int64_t z, int eb, int64_t step,
+             uint8_t* out) {
+  y = std::clamp<int64_t>(y, 0, d.y - 1);
+  z = std::clamp<int64_t>(z, 0, d.z - 1);
+  const uint8_t* in = src + (z * d.y + y) * d.x * eb;
+  for (int64_t x = -kA; x < d.x + kA; ++x) {
+    std::memcpy(out + (x + kA) * step, in + std::clamp<int64_t>(x, 0, d.x - 1) * eb, size_t(eb));
+  }
 }
 
 }  // namespace
@@ -44,10 +58,14 @@ PaddedVolume PaddedVolume::build(const Volume& volume, int threads) {
   PaddedVolume p;
   const Dims d = volume.dims();
   p.type_ = volume.type();
+  p.layout_ = p.type_ == VoxelType::U8 && !std::getenv("VOLCAST_U8_LINEAR") ? Layout::PairedRows
+                                                                            : Layout::Linear;
   p.dims_ = {int(d.x), int(d.y), int(d.z)};
-  p.elementBytes_ = bytesOf(p.type_);
-  p.strideY_ = d.x + 2 * kApron;
-  p.strideZ_ = p.strideY_ * (d.y + 2 * kApron);
+  const int eb = bytesOf(p.type_);
+  const int rows = p.layout_ == Layout::PairedRows ? 2 : 1;
+  p.strideX_ = eb * rows;
+  p.strideY_ = (d.x + 2 * kA) * p.strideX_;
+  p.strideZ_ = (d.y + 2 * kA) * p.strideY_;
   p.bytes_ = size_t(paddedBytes(volume));
   p.source_ = volume.data();
   const size_t rounded = (p.bytes_ + kHugePage - 1) / kHugePage * kHugePage;
@@ -55,23 +73,16 @@ PaddedVolume PaddedVolume::build(const Volume& volume, int threads) {
   if (!p.data_) throw Error(ErrorKind::Runtime, "padded volume: out of memory");
   p.hugePages_ = madvise(p.data_.get(), rounded, MADV_HUGEPAGE) == 0;
 
-  // Row by row: each padded row is the clamped source row with its x apron repeated.
-  const int eb = p.elementBytes_;
   const auto* src = reinterpret_cast<const uint8_t*>(volume.data());
-  const int64_t rows = (d.y + 2 * kApron) * (d.z + 2 * kApron);
+  const int64_t ny = d.y + 2 * kA, count = ny * (d.z + 2 * kA);
   const int n = threads > 0 ? threads : omp_get_num_procs();
 #pragma omp parallel for num_threads(n) schedule(static)
-  for (int64_t row = 0; row < rows; ++row) {
-    const int64_t py = row % (d.y + 2 * kApron), pz = row / (d.y + 2 * kApron);
-    const int64_t y = std::clamp<int64_t>(py - kApron, 0, d.y - 1);
-    const int64_t z = std::clamp<int64_t>(pz - kApron, 0, d.z - 1);
-    const uint8_t* in = src + (z * d.y + y) * d.x * eb;
-    uint8_t* out = p.data_.get() + row * p.strideY_ * eb;
-    for (int a = 0; a < kApron; ++a) {
-      std::memcpy(out + a * eb, in, size_t(eb));
-      std::memcpy(out + (kApron + d.x + a) * eb, in + (d.x - 1) * eb, size_t(eb));
-    }
-    std::memcpy(out + kApron * eb, in, size_t(d.x * eb));
+  for (int64_t row = 0; row < count; ++row) {
+    const int64_t y = row % ny - kA, z = row / ny - kA;
+    uint8_t* out = p.data_.get() + row * p.strideY_;
+    copyRow(src, d, y, z, eb, p.strideX_, out);
+    if (rows == 2)
+      copyRow(src, d, y + 1, z, eb, p.strideX_, out + eb);  // the next row, interleaved
   }
   std::memset(p.data_.get() + p.bytes_ - kSlack, 0, kSlack);
   return p;
