@@ -1,16 +1,25 @@
 // A linear-light float RGBA image, row 0 at the top.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace volcast {
 
 class Image {
  public:
+  struct Uninitialised {};
+
   Image() = default;
-  Image(int width, int height)
+  Image(int width, int height) : Image(width, height, Uninitialised{}) {
+    std::fill(rgba_.begin(), rgba_.end(), 0.0f);
+  }
+  // Pixels left unset, for renderers that write every one (saves a pass over the image).
+  Image(int width, int height, Uninitialised)
       : width_(width), height_(height), rgba_(std::size_t(width) * height * 4) {}
 
   int width() const noexcept { return width_; }
@@ -24,8 +33,24 @@ class Image {
   std::size_t floatCount() const noexcept { return rgba_.size(); }
 
  private:
+  // Default-initialises (leaves floats unset) where std::allocator would zero them.
+  template <class T>
+  struct NoInit : std::allocator<T> {
+    template <class U>
+    struct rebind {
+      using other = NoInit<U>;
+    };
+    template <class U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+      ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+  };
   int width_ = 0, height_ = 0;
-  std::vector<float> rgba_;
+  std::vector<float, NoInit<float>> rgba_;
 };
 
 // sRGB encoding of a linear value in [0,1] (8-bit PNG output is sRGB-encoded).

@@ -49,7 +49,7 @@ class CpuRenderer final : public Renderer {
     const auto start = std::chrono::steady_clock::now();
     const core::FrameParams frame = makeFrameParams(*volume_, camera, tf, options);
     const std::vector<core::Vec4> table = bakeTransferTable(tf, options);
-    Image image(options.width, options.height);
+    Image image(options.width, options.height, Image::Uninitialised{});  // every pixel is written
     const bool fast = options.cpuPath == CpuPath::Fast && cpu::PaddedVolume::fits(*volume_);
     if (fast && padded_.empty()) padded_ = cpu::PaddedVolume::build(*volume_, options.threads);
     const auto s1 = std::chrono::steady_clock::now();

@@ -13,49 +13,6 @@ namespace volcast::cpu {
 
 namespace {
 
-// Per lane: the reference's pixel ray (core::setupPixelRay) and what shading needs of it.
-void setupLane(const core::FrameParams& f, int x, int y, float delta, PacketRays& r, int j) {
-  const core::PixelRay p = core::setupPixelRay(f, x, y);
-  const core::Vec3 toEye = -p.world.dir;
-  const core::Vec3 toLight = f.march.headlight ? toEye : f.march.lightDir;
-  const core::Vec3 half = core::normalize(toEye + toLight);
-  r.ox[j] = p.index.origin.x;
-  r.oy[j] = p.index.origin.y;
-  r.oz[j] = p.index.origin.z;
-  r.dx[j] = p.index.dir.x;
-  r.dy[j] = p.index.dir.y;
-  r.dz[j] = p.index.dir.z;
-  r.ex[j] = toEye.x;
-  r.ey[j] = toEye.y;
-  r.ez[j] = toEye.z;
-  r.lx[j] = toLight.x;
-  r.ly[j] = toLight.y;
-  r.lz[j] = toLight.z;
-  r.hx[j] = half.x;
-  r.hy[j] = half.y;
-  r.hz[j] = half.z;
-  r.t0[j] = p.box.t0;
-  r.t1[j] = p.box.t1;
-  r.tBase[j] = p.tBase;
-  const float m = std::max(
-      {std::fabs(p.index.origin.x), std::fabs(p.index.origin.y), std::fabs(p.index.origin.z)});
-  r.delta[j] = delta + 1e-5f * m;
-  r.live[j] = core::isEmpty(p.box) ? 0 : 1;
-}
-
-void clearLanes(PacketRays& r, int from) {
-  for (int j = from; j < kMaxLanes; ++j) {
-    r.ox[j] = r.oy[j] = r.oz[j] = 0;
-    r.dx[j] = r.dy[j] = r.dz[j] = 1;
-    r.ex[j] = r.ey[j] = r.ez[j] = r.lx[j] = r.ly[j] = r.lz[j] = r.hx[j] = r.hy[j] = r.hz[j] = 0;
-    r.t0[j] = 1;
-    r.t1[j] = 0;
-    r.tBase[j] = 0;
-    r.delta[j] = 0;
-    r.live[j] = 0;
-  }
-}
-
 // The scalar end of a lane: the iso hit (refined and shaded on the reference sampler), then
 // core::finishRay, exactly as core::renderPixelFromSegments ends a pixel.
 template <class Sampler>
@@ -84,7 +41,6 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
   const PacketKernel& kernel = packetKernel();
   const int lanes = kernel.lanes;
   const core::RaySegment whole{0.0f, 3.0e38f};
-  const float delta = 1e-3f + 1e-5f * float(std::max({f.dims.x, f.dims.y, f.dims.z}));
   const core::WorklistView* wl = ff.worklist;
   const int tiles = g.tileCount(), rpt = g.regionsPerTile();
   const int threads = ff.threads > 0 ? ff.threads : omp_get_num_procs();
@@ -96,7 +52,7 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
     used = omp_get_num_threads();
     PacketRays rays;
     PacketState st;
-    int px[kMaxLanes], py[kMaxLanes];
+    alignas(64) int32_t px[kMaxLanes] = {}, py[kMaxLanes] = {};
 #pragma omp for schedule(dynamic, 1)
     for (int tile = 0; tile < tiles; ++tile) {
       for (int local = 0; local < rpt; ++local) {
@@ -116,9 +72,8 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
           for (int j = 0; j < m; ++j) {
             px[j] = p.x0 + (first + j) % w;
             py[j] = p.y0 + (first + j) / w;
-            setupLane(f, px[j], py[j], delta, rays, j);
           }
-          clearLanes(rays, m);
+          kernel.setup(f, px, py, m, rays);
           kernel.march(in, rays, segs, count, st);
           steps += uint64_t(st.steps);
           painted += uint64_t(st.painted);

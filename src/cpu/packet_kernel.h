@@ -9,12 +9,18 @@ namespace volcast::cpu {
 using MarchPacketFn = void (*)(const MarchInputs& in, const PacketRays& rays,
                                const core::RaySegment* segs, int count, PacketState& out);
 
+// Fills the rays of a packet's pixels (px, py: count pixels, lanes beyond are dead).
+using SetupPacketFn = void (*)(const core::FrameParams& f, const int32_t* px, const int32_t* py,
+                               int count, PacketRays& rays);
+
 struct PacketKernel {
   MarchPacketFn march = nullptr;
+  SetupPacketFn setup = nullptr;
   int lanes = 0;            // rays per packet (<= kMaxLanes)
   const char* target = "";  // Highway's name of the chosen target, e.g. "AVX3"
 };
 
 PacketKernel choosePacketKernel();
+SetupPacketFn chooseSetupPacket();  // the same target's (called by choosePacketKernel)
 
 }  // namespace volcast::cpu

@@ -353,6 +353,7 @@ PacketKernel choosePacketKernel() {
   k.lanes = HWY_DYNAMIC_DISPATCH(packetLanes)();
   k.target = HWY_DYNAMIC_DISPATCH(targetName)();
   k.march = HWY_DYNAMIC_DISPATCH(marchPacket);
+  k.setup = chooseSetupPacket();
   return k;
 }
 
