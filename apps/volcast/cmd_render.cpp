@@ -24,7 +24,7 @@ struct RenderArgs {
   std::string output = "volcast.png";
   std::string tf;  // empty: "phantom" for the built-in demo volume, else "ct-soft-bone"
   std::string window, size = "512x512", camera = "30,20", background, light;
-  std::string mode = "dvr", backend = "auto", ess = "conservative";
+  std::string mode = "dvr", backend = "auto", ess = "conservative", cpuPath = "fast";
   std::string essOn = "auto", schedule = "pipelined", timeline;  // the GPU pipeline
   int unitTiles = 0, workers = 0;
   double iso = std::numeric_limits<double>::quiet_NaN();
@@ -69,6 +69,11 @@ int runRender(const RenderArgs& a) {
                 "--ess: expected none|corners|conservative, found '" + a.ess + "'");
   }
   o.ess = *ess;
+  const auto cpuPath = parseCpuPath(a.cpuPath);
+  if (!cpuPath) {
+    throw Error(ErrorKind::Usage, "--cpu-path: expected fast|reference, found '" + a.cpuPath + "'");
+  }
+  o.cpuPath = *cpuPath;
   const auto essOn = parseEssPlacement(a.essOn);
   if (!essOn)
     throw Error(ErrorKind::Usage, "--ess-on: expected cpu|gpu|auto, found '" + a.essOn + "'");
@@ -125,7 +130,8 @@ int runRender(const RenderArgs& a) {
   const std::string path = std::filesystem::absolute(a.output).string();
   // Which backend ran and on what: CPU threads, or the GPU card.
   const std::string where = stats.backend == "cpu"
-                                ? stats.device + ", " + std::to_string(stats.threads) + " threads"
+                                ? stats.device + ", " + std::to_string(stats.threads) +
+                                      " threads, " + stats.cpuPath + " path"
                                 : stats.device;
   std::printf("wrote %s\n  image %dx%d, backend %s (%s), render %.1f ms\n", path.c_str(), o.width,
               o.height, stats.backend.c_str(), where.c_str(), stats.totalMs);
@@ -202,6 +208,10 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--background", args->background, "Background r,g,b[,a] in [0,1]");
   cmd->add_option("--backend", args->backend, "cpu | cuda | auto")->capture_default_str();
   cmd->add_option("--threads", args->threads, "CPU threads (0 = all)")->capture_default_str();
+  cmd->add_option("--cpu-path", args->cpuPath,
+                  "CPU backend: fast (SIMD ray packets) or reference (the scalar core march); "
+                  "within 1/255 per channel of each other")
+      ->capture_default_str();
   cmd->add_flag("--jitter", args->jitter, "Jitter ray starts per pixel (against wood-grain)");
   cmd->add_option("--ess", args->ess,
                   "Empty-space skipping from a min-max octree: conservative (default: the image "

@@ -59,6 +59,14 @@ TEST(Cli, RendersTheDemoAndReportsPathBackendSizeAndTime) {
   EXPECT_EQ(img.height(), 30);
 }
 
+TEST(Cli, ChoosesTheCpuPathAndSaysWhichRan) {
+  const std::string png = out("path.png");
+  EXPECT_CLI("render --demo-size 24 --size 16 --backend cpu --cpu-path reference -o " + png, 0,
+             "reference path");
+  EXPECT_CLI("render --demo-size 24 --size 16 --backend cpu -o " + png, 0, "fast (");
+  EXPECT_CLI("render --cpu-path turbo -o " + png, 1, "--cpu-path", "fast|reference", "turbo");
+}
+
 TEST(Cli, RendersEveryModeAndATfFile) {
   const std::string tf = out("ok_tf.json");
   std::ofstream(tf) << R"({"points": [[0, 0, 0, 0, 0], [1, 1, 0.5, 0.2, 0.3]]})";
