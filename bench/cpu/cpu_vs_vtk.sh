@@ -27,7 +27,7 @@ mkdir -p "$OUT"
 "$BUILD/bin/bench_cpu_peer_bench" --write-raw "$OUT/gaussian256.raw"
 for mode in ${MODES//,/ }; do
   echo "== $mode ($(uptime | sed 's/.*load/load/'))"
-  xvfb-run -a -s "-screen 0 1024x768x24" /usr/bin/python3 bench/cpu/vtk_peer.py \
+  xvfb-run -a -n 147 -s "-screen 0 1024x768x24" /usr/bin/python3 bench/cpu/vtk_peer.py \
     --raw "$OUT/gaussian256.raw" --modes "$mode" --steps $STEPS --threads $THREADS \
     --reps "$REPS" --json "$OUT/vtk-$mode.json" 2>&1 | grep -v "^$" | tee -a "$OUT/vtk.log"
   "$BUILD/bin/bench_cpu_peer_bench" --raw "$OUT/gaussian256.raw" --modes "$mode" --steps $STEPS \

@@ -53,6 +53,10 @@ class OpacityRangeTable {
   int size() const noexcept { return size_; }
   float epsilon() const noexcept { return eps_; }
   bool usesThresholds() const noexcept { return thresholds_; }
+  // With thresholds: a range is needed iff lo <= neededLoMax() and hi >= neededHiMin() (NaN:
+  // never); for one value v, iff neededHiMin() <= v <= neededLoMax().
+  float neededLoMax() const noexcept { return neededLoMax_; }
+  float neededHiMin() const noexcept { return neededHiMin_; }
   // Index of the first visible table entry (size() when none is visible).
   int firstVisible() const noexcept { return firstVisible_; }
 

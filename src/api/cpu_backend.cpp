@@ -78,6 +78,7 @@ class CpuRenderer final : public Renderer {
       ff.volume = volume_.get();
       ff.padded = &padded_;
       ff.skip = skip ? &skipGrid_ : nullptr;
+      ff.ranges = &ranges_.get(table, frame.march, octree_.finiteMagnitude());
       ff.frame = &frame;
       ff.table = table.data();
       ff.tableSize = int(table.size());

@@ -145,6 +145,11 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
   in.packedRgb = colours.words.data();
   in.march = f.march;
   if (const char* e = std::getenv("VOLCAST_FAST_EXPERIMENT")) in.experiment = std::atoi(e);
+  if (in.experiment != 7 && ff.ranges && ff.ranges->usesThresholds() &&
+      f.march.mode == core::Mode::Dvr) {
+    in.visibleLo = ff.ranges->neededHiMin();
+    in.visibleHi = ff.ranges->neededLoMax();
+  }
   if (ff.skip && ff.skip->usable) {
     in.skipLevels = ff.skip->levels;
     for (int l = 0; l < in.skipLevels; ++l) {

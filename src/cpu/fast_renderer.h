@@ -15,6 +15,7 @@ struct FastFrame {
   const Volume* volume = nullptr;        // the source (the iso hit is refined on it, scalar)
   const PaddedVolume* padded = nullptr;  // built from *volume
   const SkipGrid* skip = nullptr;        // null or unusable: skip nothing
+  const accel::OpacityRangeTable* ranges = nullptr;  // the frame's; null: no opacity shortcut
   const core::FrameParams* frame = nullptr;
   const core::Vec4* table = nullptr;
   int tableSize = 0;

@@ -65,6 +65,9 @@ struct MarchInputs {
   const core::Vec4* table = nullptr;
   int tableSize = 0;
   const uint32_t* packedRgb = nullptr;  // PackedColours::words
+  // DVR: a value outside [visibleLo, visibleHi] has zero opacity (OpacityRangeTable's thresholds,
+  // conservative), so its table lookup can be left out; the full range when unknown.
+  float visibleLo = -3.0e38f, visibleHi = 3.0e38f;
   core::MarchParams march;
   // SkipGrid::cls per level, or skipLevels == 0: no skipping.
   const uint8_t* skip[3] = {nullptr, nullptr, nullptr};

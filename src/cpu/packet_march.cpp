@@ -178,6 +178,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   MF done = hn::Not(l.live), crossed = hn::FirstN(df, 0);
   const bool skipping = in.skipLevels > 0;
   const VF prefetchDistance = hn::Set(df, kPrefetchSteps * m.dt);
+  const VF visibleLo = hn::Set(df, in.visibleLo), visibleHi = hn::Set(df, in.visibleHi);
   out.steps = 0;
   out.painted = 0;
   out.jumps = 0;
@@ -242,24 +243,30 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
       if (kKind == kDvrFlat || kKind == kDvrShaded) {
         CellRows r;
         readCell<L, kKind == kDvrShaded>(in, c, r);
-        const TableAt at = tableAt(in, r.value);
-        const EntryPair alphas = tableEntries(in, at, 3);
-        const VF alpha = lerp(alphas.a, alphas.b, at.f);
-        const MF paint = hn::And(act, hn::Gt(alpha, zero));
-        checkSkip = hn::AllFalse(df, paint);
-        out.painted += int(hn::CountTrue(df, paint));
-        if (!checkSkip) {
-          V3 rgb = tableColour(in, at, alphas);
-          if (kKind == kDvrShaded) {
-            const V3 g = gradient<L>(in, c, r);
-            rgb = blinnPhong(in, rgb, alpha, g, l.toEye, l.toLight, l.half);
+        // Values the range table proves invisible need no lookup (their opacity is 0).
+        const MF maybe =
+            hn::And(act, hn::And(hn::Ge(r.value, visibleLo), hn::Le(r.value, visibleHi)));
+        checkSkip = true;
+        if (!hn::AllFalse(df, maybe)) {
+          const TableAt at = tableAt(in, r.value);
+          const EntryPair alphas = tableEntries(in, at, 3);
+          const VF alpha = lerp(alphas.a, alphas.b, at.f);
+          const MF paint = hn::And(act, hn::Gt(alpha, zero));
+          checkSkip = hn::AllFalse(df, paint);
+          out.painted += int(hn::CountTrue(df, paint));
+          if (!checkSkip) {
+            V3 rgb = tableColour(in, at, alphas);
+            if (kKind == kDvrShaded) {
+              const V3 g = gradient<L>(in, c, r);
+              rgb = blinnPhong(in, rgb, alpha, g, l.toEye, l.toLight, l.half);
+            }
+            const VF w = hn::Sub(one, aa);  // core::compositeFrontToBack
+            ar = hn::IfThenElse(paint, hn::Add(ar, hn::Mul(w, rgb.x)), ar);
+            ag = hn::IfThenElse(paint, hn::Add(ag, hn::Mul(w, rgb.y)), ag);
+            ab = hn::IfThenElse(paint, hn::Add(ab, hn::Mul(w, rgb.z)), ab);
+            aa = hn::IfThenElse(paint, hn::Add(aa, hn::Mul(w, alpha)), aa);
+            done = hn::Or(done, hn::And(paint, hn::Ge(aa, term)));
           }
-          const VF w = hn::Sub(one, aa);  // core::compositeFrontToBack
-          ar = hn::IfThenElse(paint, hn::Add(ar, hn::Mul(w, rgb.x)), ar);
-          ag = hn::IfThenElse(paint, hn::Add(ag, hn::Mul(w, rgb.y)), ag);
-          ab = hn::IfThenElse(paint, hn::Add(ab, hn::Mul(w, rgb.z)), ab);
-          aa = hn::IfThenElse(paint, hn::Add(aa, hn::Mul(w, alpha)), aa);
-          done = hn::Or(done, hn::And(paint, hn::Ge(aa, term)));
         }
       } else if (kKind == kMip) {
         CellRows r;
