@@ -12,8 +12,10 @@ Per (mode, threads, sample distance): `warmup` renders, then `reps` timed render
 render is the wall time of renderWindow.Render() (the whole draw: ray casting plus putting the
 512^2 image on the screen) and the mapper's own GetTimeToDraw(); the medians go to the JSON.
 Modes: dvr (composite, no shading), dvr-shaded (composite, VTK's shading on with volcast's
-ambient/diffuse/specular/power and a headlight), mip (maximum intensity), iso (VTK's iso-surface
-blend at the middle of the value range, shaded).
+ambient/diffuse/specular/power and a headlight), mip (maximum intensity), iso: the fixed-point
+mapper has no iso-surface blend mode ("Only Composite, MIP, MinIP and additive modes are
+supported"), so a surface the way its users draw one: composite, shaded, with an opacity step
+from 0 to 1 at the iso value (rays stop at the first sample past it).
 """
 import argparse
 import json
@@ -57,7 +59,13 @@ def volume_property(mode, iso_value, interpolation):
     for i, (r, g, b, a) in enumerate(PEER_RGBA):
         x = (i + 0.5) / 9 * 255.0
         colour.AddRGBPoint(x, r, g, b)
-        opacity.AddPoint(x, a * 0.05)
+        if mode != 'iso':
+            opacity.AddPoint(x, a * 0.05)
+    if mode == 'iso':  # an opaque surface at the iso value
+        opacity.AddPoint(0.0, 0.0)
+        opacity.AddPoint(iso_value - 0.5, 0.0)
+        opacity.AddPoint(iso_value, 1.0)
+        opacity.AddPoint(255.0, 1.0)
     p = vtkVolumeProperty()
     p.SetColor(colour)
     p.SetScalarOpacity(opacity)
@@ -74,8 +82,6 @@ def volume_property(mode, iso_value, interpolation):
         p.SetSpecularPower(SHADING['power'])
     else:
         p.ShadeOff()
-    if mode == 'iso':
-        p.GetIsoSurfaceValues().SetValue(0, iso_value)
     return p
 
 
@@ -88,8 +94,6 @@ def make_scene(reader, n, size, mode, threads, iso_value, interpolation):
     mapper.SetNumberOfThreads(threads)
     if mode == 'mip':
         mapper.SetBlendModeToMaximumIntensity()
-    elif mode == 'iso':
-        mapper.SetBlendModeToIsoSurface()
     else:
         mapper.SetBlendModeToComposite()
     volume = vtkVolume()

@@ -44,9 +44,9 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
   const core::WorklistView* wl = ff.worklist;
   const int tiles = g.tileCount(), rpt = g.regionsPerTile();
   const int threads = ff.threads > 0 ? ff.threads : omp_get_num_procs();
-  uint64_t samples = 0, skipped = 0, steps = 0, painted = 0, jumps = 0, packets = 0;
+  uint64_t samples = 0, skipped = 0, steps = 0;
   int used = 1;
-#pragma omp parallel num_threads(threads) reduction(+ : samples, skipped, steps, painted, jumps, packets)
+#pragma omp parallel num_threads(threads) reduction(+ : samples, skipped, steps)
   {
 #pragma omp single
     used = omp_get_num_threads();
@@ -76,9 +76,6 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
           kernel.setup(f, px, py, m, rays);
           kernel.march(in, rays, segs, count, st);
           steps += uint64_t(st.steps);
-          painted += uint64_t(st.painted);
-          jumps += uint64_t(st.jumps);
-          ++packets;
           for (int j = 0; j < m; ++j) {
             const core::Vec4 c = finishLane(sampler, classify, f, rays, st, j);
             float* out = rgba + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
@@ -95,11 +92,6 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
   }
   CpuFrameResult res{samples, uint64_t(g.imageWidth) * g.imageHeight, skipped, used};
   res.laneSteps = steps * uint64_t(lanes);
-  if (std::getenv("VOLCAST_FAST_DEBUG"))
-    std::fprintf(
-        stderr, "packets %llu steps %llu jumps %llu samples %llu painted %llu skipped %llu\n",
-        (unsigned long long)packets, (unsigned long long)steps, (unsigned long long)jumps,
-        (unsigned long long)samples, (unsigned long long)painted, (unsigned long long)skipped);
   return res;
 }
 
@@ -117,9 +109,17 @@ void PackedColours::pack(const core::Vec4* table, int size) {
   }
 }
 
+namespace {
+const PacketKernel* testKernel = nullptr;
+}  // namespace
+
 const PacketKernel& packetKernel() {
   static const PacketKernel k = choosePacketKernel();
-  return k;
+  return testKernel ? *testKernel : k;
+}
+
+void setPacketKernelForTest(const PacketKernel* kernel) {
+  testKernel = kernel;
 }
 
 CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
@@ -144,9 +144,7 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
   colours.pack(ff.table, ff.tableSize);
   in.packedRgb = colours.words.data();
   in.march = f.march;
-  if (const char* e = std::getenv("VOLCAST_FAST_EXPERIMENT")) in.experiment = std::atoi(e);
-  if (in.experiment != 7 && ff.ranges && ff.ranges->usesThresholds() &&
-      f.march.mode == core::Mode::Dvr) {
+  if (ff.ranges && ff.ranges->usesThresholds() && f.march.mode == core::Mode::Dvr) {
     in.visibleLo = ff.ranges->neededHiMin();
     in.visibleHi = ff.ranges->neededLoMax();
   }

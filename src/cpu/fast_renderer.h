@@ -23,8 +23,10 @@ struct FastFrame {
   int threads = 0;                               // 0 = all hardware threads
 };
 
-// The kernel for this CPU (chosen once per process).
+// The kernel for this CPU (chosen once per process), or the one a test set.
 const PacketKernel& packetKernel();
+// Tests: render with this kernel (packetKernelFor); null: the CPU's own again. Not thread-safe.
+void setPacketKernelForTest(const PacketKernel* kernel);
 
 CpuFrameResult renderFrameFast(const FastFrame& frame, float* rgba);
 

@@ -35,10 +35,7 @@ struct alignas(64) PacketState {
   // Iso: the lane crossed the iso value between lattice samples ta (value va) and tb.
   alignas(64) int32_t crossed[kMaxLanes];
   alignas(64) float ta[kMaxLanes], va[kMaxLanes], tb[kMaxLanes];
-  int32_t steps = 0;
-  int32_t painted = 0;  // TEMPORARY
-  int32_t jumps =
-      0;  // TEMPORARY  // sampling steps of the packet (each takes up to `lanes` samples)
+  int32_t steps = 0;  // sampling steps of the packet (each takes up to `lanes` samples)
 };
 
 // The baked table's colour in one 32-bit word per entry, so that a colour lookup takes two
@@ -74,7 +71,6 @@ struct MarchInputs {
   core::Int3 skipDims[3];
   int skipLevels = 0;
   int skipShift = 3;
-  int experiment = 0;  // TEMPORARY: A/B switch (VOLCAST_FAST_EXPERIMENT)
 };
 
 }  // namespace volcast::cpu

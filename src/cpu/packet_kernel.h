@@ -2,6 +2,9 @@
 // AVX-512, AVX2, SSE4, NEON, ... or the portable emulation).
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "cpu/packet.h"
 
 namespace volcast::cpu {
@@ -21,6 +24,10 @@ struct PacketKernel {
 };
 
 PacketKernel choosePacketKernel();
+// Every target compiled in that this CPU runs (Highway's bits), best first, and one's kernel
+// (for tests that run each target).
+std::vector<int64_t> packetTargets();
+PacketKernel packetKernelFor(int64_t target);
 SetupPacketFn chooseSetupPacket();  // the same target's (called by choosePacketKernel)
 
 }  // namespace volcast::cpu

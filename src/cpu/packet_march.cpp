@@ -180,8 +180,6 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   const VF prefetchDistance = hn::Set(df, kPrefetchSteps * m.dt);
   const VF visibleLo = hn::Set(df, in.visibleLo), visibleHi = hn::Set(df, in.visibleHi);
   out.steps = 0;
-  out.painted = 0;
-  out.jumps = 0;
   bool checkSkip = true;  // DVR: only while the last samples composited nothing
 
   for (int s = 0; s < count && !hn::AllTrue(df, done); ++s) {
@@ -220,7 +218,6 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
         }
         if (hn::AllTrue(di, hn::Or(can, hn::Not(toI(act))))) {
           int next = skipTo(in, l, leaf, t, act, k);
-          ++out.jumps;
           const auto pending = hn::And(toI(hn::AndNot(done, valid)), hn::Gt(kb, kv));
           if (!hn::AllFalse(di, pending)) next = std::min(next, laneMin(kb, pending));
           const auto a = toI(act);
@@ -253,7 +250,6 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           const VF alpha = lerp(alphas.a, alphas.b, at.f);
           const MF paint = hn::And(act, hn::Gt(alpha, zero));
           checkSkip = hn::AllFalse(df, paint);
-          out.painted += int(hn::CountTrue(df, paint));
           if (!checkSkip) {
             V3 rgb = tableColour(in, at, alphas);
             if (kKind == kDvrShaded) {
@@ -325,7 +321,6 @@ void marchPacket(const MarchInputs& in, const PacketRays& rays, const core::RayS
                  int count, PacketState& out) {
   switch (in.type) {
     case 0:
-      if (in.xBytes == 1) return marchLayout<LinearRows<uint8_t>>(in, rays, segs, count, out);
       return marchLayout<PairedRows>(in, rays, segs, count, out);
     case 1:
       return marchLayout<LinearRows<uint16_t>>(in, rays, segs, count, out);
@@ -361,6 +356,19 @@ PacketKernel choosePacketKernel() {
   k.target = HWY_DYNAMIC_DISPATCH(targetName)();
   k.march = HWY_DYNAMIC_DISPATCH(marchPacket);
   k.setup = chooseSetupPacket();
+  return k;
+}
+
+std::vector<int64_t> packetTargets() {
+  return hwy::SupportedAndGeneratedTargets();
+}
+
+PacketKernel packetKernelFor(int64_t target) {
+  hwy::SetSupportedTargetsForTest(target);
+  hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+  const PacketKernel k = choosePacketKernel();
+  hwy::SetSupportedTargetsForTest(0);
+  hwy::GetChosenTarget().Update(hwy::SupportedTargets());
   return k;
 }
 

@@ -29,16 +29,22 @@ uint64_t paddedBytes(const Volume& v) {
          kSlack;
 }
 
-// One padded row of the source: the clamped row y, z with its x apron repeated, eb bytes each,
-// written every `step` bytes from out.
-void copyRow(const uint8_t* src, const Dims& d, int64_t y, int64_t z, int eb, int64_t step,
-             uint8_t* out) {
+// One padded row of the source: the clamped row y, z with its x apron repeated, E-byte
+// elements written every `step` bytes from out.
+template <int E>
+void copyRow(const uint8_t* src, const Dims& d, int64_t y, int64_t z, int64_t step, uint8_t* out) {
   y = std::clamp<int64_t>(y, 0, d.y - 1);
   z = std::clamp<int64_t>(z, 0, d.z - 1);
-  const uint8_t* in = src + (z * d.y + y) * d.x * eb;
-  for (int64_t x = -kA; x < d.x + kA; ++x) {
-    std::memcpy(out + (x + kA) * step, in + std::clamp<int64_t>(x, 0, d.x - 1) * eb, size_t(eb));
-  }
+  const uint8_t* in = src + (z * d.y + y) * d.x * E;
+  for (int64_t x = -kA; x < d.x + kA; ++x)
+    std::memcpy(out + (x + kA) * step, in + std::clamp<int64_t>(x, 0, d.x - 1) * E, E);
+}
+
+void copyRow(int eb, const uint8_t* src, const Dims& d, int64_t y, int64_t z, int64_t step,
+             uint8_t* out) {
+  if (eb == 1) return copyRow<1>(src, d, y, z, step, out);
+  if (eb == 2) return copyRow<2>(src, d, y, z, step, out);
+  copyRow<4>(src, d, y, z, step, out);
 }
 
 }  // namespace
@@ -58,8 +64,7 @@ PaddedVolume PaddedVolume::build(const Volume& volume, int threads) {
   PaddedVolume p;
   const Dims d = volume.dims();
   p.type_ = volume.type();
-  p.layout_ = p.type_ == VoxelType::U8 && !std::getenv("VOLCAST_U8_LINEAR") ? Layout::PairedRows
-                                                                            : Layout::Linear;
+  p.layout_ = p.type_ == VoxelType::U8 ? Layout::PairedRows : Layout::Linear;
   p.dims_ = {int(d.x), int(d.y), int(d.z)};
   const int eb = bytesOf(p.type_);
   const int rows = p.layout_ == Layout::PairedRows ? 2 : 1;
@@ -80,9 +85,9 @@ PaddedVolume PaddedVolume::build(const Volume& volume, int threads) {
   for (int64_t row = 0; row < count; ++row) {
     const int64_t y = row % ny - kA, z = row / ny - kA;
     uint8_t* out = p.data_.get() + row * p.strideY_;
-    copyRow(src, d, y, z, eb, p.strideX_, out);
+    copyRow(eb, src, d, y, z, p.strideX_, out);
     if (rows == 2)
-      copyRow(src, d, y + 1, z, eb, p.strideX_, out + eb);  // the next row, interleaved
+      copyRow(eb, src, d, y + 1, z, p.strideX_, out + eb);  // the next row, interleaved
   }
   std::memset(p.data_.get() + p.bytes_ - kSlack, 0, kSlack);
   return p;

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <random>
 
+#include "cpu/fast_renderer.h"
 #include "cpu_fast_path_support.h"
 #include "volcast_testing/procedural.h"
 
@@ -106,6 +107,31 @@ TEST(CpuFastPath, MatchesTheReferenceOnRandomVolumesOfEveryTypeAndMode) {
         testing::expectFastMatchesReference(c, ess);
       }
     }
+  }
+}
+
+// Every SIMD target this CPU runs (AVX-512, AVX2, SSE4, the portable emulation, ...), not only
+// the one the dispatch picks here.
+TEST(CpuFastPath, EveryCompiledTargetMatchesTheReference) {
+  std::mt19937 rng(baseSeed() + 4);
+  const std::vector<int64_t> targets = cpu::packetTargets();
+  ASSERT_FALSE(targets.empty());
+  for (const int64_t target : targets) {
+    const cpu::PacketKernel kernel = cpu::packetKernelFor(target);
+    std::printf("target %s: %d lanes\n", kernel.target, kernel.lanes);
+    cpu::setPacketKernelForTest(&kernel);
+    for (VoxelType type : {VoxelType::U8, VoxelType::U16, VoxelType::F32}) {
+      for (const ModeCase& m : kModes) {
+        const FastPathCase c = randomCase(type, m.mode, m.shaded, rng);
+        SCOPED_TRACE(std::string(kernel.target) + " (" + std::to_string(kernel.lanes) + " lanes) " +
+                     std::string(toString(type)) + " " + m.name);
+        RenderStats s;
+        testing::renderCase(c, CpuPath::Fast, EssMode::Conservative, 0, &s);
+        EXPECT_EQ(s.cpuPath, std::string("fast (") + kernel.target + ")");
+        testing::expectFastMatchesReference(c, EssMode::Conservative);
+      }
+    }
+    cpu::setPacketKernelForTest(nullptr);
   }
 }
 
