@@ -37,7 +37,7 @@ struct Args {
   std::string view = "z";  // z: the peer's; x or y: the same distance along that axis; oblique
   int n = 256, size = 512, reps = 7, warmup = 2;
   // VTK's fixed-point caster stops a ray when its remaining opacity falls below 255/32768.
-  float termination = 1.0f - 255.0f / 32768.0f, iso = 127.5f;
+  float termination = 1.0f - 255.0f / 32768.0f, iso = 127.5f, shininess = 32.0f;
   std::vector<float> steps{1.28f, 1.0f, 0.5f};
   std::vector<int> threads{2, 1};
   std::vector<std::string> modes{"dvr", "dvr-shaded", "mip", "iso"}, paths{"fast", "reference"},
@@ -73,6 +73,8 @@ Args parse(int argc, char** argv) {
       a.warmup = std::max(0, std::stoi(v));
     } else if (f == "--termination") {
       a.termination = std::stof(v);
+    } else if (f == "--shininess") {
+      a.shininess = std::stof(v);
     } else if (f == "--iso") {
       a.iso = std::stof(v);
     } else if (f == "--steps") {
@@ -137,6 +139,7 @@ RenderOptions optionsFor(const Args& a, const std::string& mode, int threads, fl
   o.mode = mode == "mip" ? RenderMode::Mip : (mode == "iso" ? RenderMode::Iso : RenderMode::Dvr);
   o.shading = mode == "dvr-shaded" || mode == "iso";
   o.isoValue = a.iso;
+  o.shininess = a.shininess;
   o.ess = *parseEssMode(ess);
   o.cpuPath = *parseCpuPath(path);
   return o;

@@ -225,6 +225,21 @@ HWY_INLINE V3 tableColour(const MarchInputs& in, const TableAt& at, const EntryP
       lerp(hn::Mul(hn::Mul(code(wa, 2), twice), a), hn::Mul(hn::Mul(code(wb, 2), twice), b), at.f)};
 }
 
+// powf(x, e) for x in (0, 1]: by squaring when e is a whole number (the default 32: five
+// multiplications, a few ulps from powf), else exp(e log x).
+HWY_INLINE VF specularPower(VF x, float e) {
+  const DF df;
+  const int n = int(e);
+  if (float(n) != e || n < 1 || n > 1024)
+    return hn::Exp(df, hn::Mul(hn::Log(df, x), hn::Set(df, e)));
+  VF result = hn::Set(df, 1.0f), base = x;
+  for (int k = n; k > 0; k >>= 1) {
+    if (k & 1) result = hn::Mul(result, base);
+    if (k > 1) base = hn::Mul(base, base);
+  }
+  return result;
+}
+
 // core::blinnPhong (two-sided; flat regions get ambient + diffuse).
 HWY_INLINE V3 blinnPhong(const MarchInputs& in, V3 c, VF alpha, const V3& grad, const V3& toEye,
                          const V3& toLight, const V3& half) {
@@ -242,7 +257,7 @@ HWY_INLINE V3 blinnPhong(const MarchInputs& in, V3 c, VF alpha, const V3& grad, 
   const VF nh = hn::Max(dot(n, half), zero);
   const MF lit = hn::And(hn::Gt(diff, zero), hn::Gt(nh, zero));
   const VF safe = hn::IfThenElse(lit, nh, hn::Set(df, 1.0f));
-  const VF pw = hn::Exp(df, hn::Mul(hn::Log(df, safe), hn::Set(df, sp.shininess)));
+  const VF pw = specularPower(safe, sp.shininess);
   const VF spec = hn::IfThenElseZero(lit, pw);
   const VF k = hn::Add(hn::Set(df, sp.ambient), hn::Mul(hn::Set(df, sp.diffuse), diff));
   const VF sa = hn::Mul(hn::Mul(hn::Set(df, sp.specular), spec), alpha);

@@ -80,6 +80,8 @@ FastPathCase randomCase(VoxelType type, RenderMode mode, bool shaded, std::mt199
   c.options.terminationAlpha = rng() % 3 ? 0.99f : 1.0f;
   const auto [lo, hi] = c.tf.resolveWindow(*c.volume);
   c.options.isoValue = lo + (0.2f + 0.6f * u(rng)) * (hi - lo);
+  const float shininess[] = {32.0f, 7.0f, 12.5f, 100.3f};  // whole (squaring) and not (exp/log)
+  c.options.shininess = shininess[rng() % 4];
   if (rng() % 4 == 0) c.options.lightDirection = std::array<float, 3>{u(rng), u(rng), -u(rng)};
   return c;
 }
