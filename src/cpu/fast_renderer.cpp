@@ -13,22 +13,17 @@ namespace volcast::cpu {
 
 namespace {
 
-// The scalar end of a lane: the iso hit (refined and shaded on the reference sampler), then
-// core::finishRay, exactly as core::renderPixelFromSegments ends a pixel.
+// The scalar end of a lane that crossed the iso value: the hit refined and shaded on the
+// reference sampler (core::isoHit), then core::finishRay, as core::renderPixelFromSegments ends.
 template <class Sampler>
-core::Vec4 finishLane(const Sampler& s, const core::TableClassifier& classify,
-                      const core::FrameParams& f, const PacketRays& r, const PacketState& st,
-                      int j) {
+core::Vec4 isoLane(const Sampler& s, const core::TableClassifier& classify,
+                   const core::FrameParams& f, const PacketRays& r, const PacketState& st, int j) {
   core::RayState ray;
-  ray.acc = core::make4(st.r[j], st.g[j], st.b[j], st.a[j]);
-  ray.maxValue = st.maxValue[j];
   ray.samples = unsigned(st.samples[j]);
-  if (st.crossed[j]) {
-    const core::Ray idx{core::make3(r.ox[j], r.oy[j], r.oz[j]),
-                        core::make3(r.dx[j], r.dy[j], r.dz[j])};
-    core::isoHit(s, classify, f.march, idx, core::make3(r.ex[j], r.ey[j], r.ez[j]), st.ta[j],
-                 st.va[j], st.tb[j], ray);
-  }
+  const core::Ray idx{core::make3(r.ox[j], r.oy[j], r.oz[j]),
+                      core::make3(r.dx[j], r.dy[j], r.dz[j])};
+  core::isoHit(s, classify, f.march, idx, core::make3(r.ex[j], r.ey[j], r.ez[j]), st.ta[j],
+               st.va[j], st.tb[j], ray);
   return core::finishRay(classify, f.march, ray, f.background);
 }
 
@@ -77,8 +72,9 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
           kernel.march(in, rays, segs, count, st);
           steps += uint64_t(st.steps);
           for (int j = 0; j < m; ++j) {
-            const core::Vec4 c = finishLane(sampler, classify, f, rays, st, j);
             float* out = rgba + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
+            core::Vec4 c = core::make4(st.r[j], st.g[j], st.b[j], st.a[j]);
+            if (st.crossed[j]) c = isoLane(sampler, classify, f, rays, st, j);
             out[0] = c.x;
             out[1] = c.y;
             out[2] = c.z;
@@ -144,6 +140,7 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
   colours.pack(ff.table, ff.tableSize);
   in.packedRgb = colours.words.data();
   in.march = f.march;
+  in.background = f.background;
   if (ff.ranges && ff.ranges->usesThresholds() && f.march.mode == core::Mode::Dvr) {
     in.visibleLo = ff.ranges->neededHiMin();
     in.visibleHi = ff.ranges->neededLoMax();

@@ -26,10 +26,10 @@ struct alignas(64) PacketRays {
   alignas(64) int32_t live[kMaxLanes];
 };
 
-// What the march leaves per lane (the core::RayState fields the scalar finish needs).
+// What the march leaves per lane: the pixel (core::finishRay over the background), except for a
+// lane that crossed the iso value, whose hit the driver refines and shades (core::isoHit).
 struct alignas(64) PacketState {
   alignas(64) float r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
-  alignas(64) float maxValue[kMaxLanes];
   alignas(64) int32_t samples[kMaxLanes];
   alignas(64) int32_t skipped[kMaxLanes];  // samples the skip grid proved could not matter
   // Iso: the lane crossed the iso value between lattice samples ta (value va) and tb.
@@ -66,6 +66,7 @@ struct MarchInputs {
   // conservative), so its table lookup can be left out; the full range when unknown.
   float visibleLo = -3.0e38f, visibleHi = 3.0e38f;
   core::MarchParams march;
+  core::Vec4 background;  // premultiplied
   // SkipGrid::cls per level, or skipLevels == 0: no skipping.
   const uint8_t* skip[3] = {nullptr, nullptr, nullptr};
   core::Int3 skipDims[3];

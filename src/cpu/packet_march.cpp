@@ -290,11 +290,20 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
     }
     nextK = hn::IfThenElse(toI(valid), hn::Max(kb, hn::Add(ke, hn::Set(di, 1))), nextK);
   }
-  hn::Store(ar, df, out.r);
-  hn::Store(ag, df, out.g);
-  hn::Store(ab, df, out.b);
-  hn::Store(aa, df, out.a);
-  hn::Store(maxV, df, out.maxValue);
+  if (kKind == kMip) {  // core::finishRay: the TF at the maximum, when any sample was taken
+    const MF any = toF(hn::Gt(samples, hn::Zero(di)));
+    const TableAt at = tableAt(in, maxV);
+    ar = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 0), at.f));
+    ag = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 1), at.f));
+    ab = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 2), at.f));
+    aa = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 3), at.f));
+  }
+  const core::Vec4 bg = in.background;  // core::overBackground
+  const VF w = hn::Sub(one, aa);
+  hn::Store(hn::Add(ar, hn::Mul(w, hn::Set(df, bg.x))), df, out.r);
+  hn::Store(hn::Add(ag, hn::Mul(w, hn::Set(df, bg.y))), df, out.g);
+  hn::Store(hn::Add(ab, hn::Mul(w, hn::Set(df, bg.z))), df, out.b);
+  hn::Store(hn::Add(aa, hn::Mul(w, hn::Set(df, bg.w))), df, out.a);
   hn::Store(samples, di, out.samples);
   hn::Store(skipped, di, out.skipped);
   hn::Store(hn::IfThenElseZero(toI(crossed), hn::Set(di, 1)), di, out.crossed);

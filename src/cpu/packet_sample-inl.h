@@ -202,6 +202,10 @@ HWY_INLINE EntryPair tableEntries(const MarchInputs& in, const TableAt& at, int 
                    hn::GatherIndex(df, t, hn::Add(at.i4, hn::Set(DI(), 4)))};
 }
 
+HWY_INLINE VF lerpEntries(const EntryPair& e, VF f) {
+  return lerp(e.a, e.b, f);
+}
+
 // The premultiplied rgb at the lookup from the packed colours (PackedColours): each entry's
 // straight colour times its exact alpha, then lerped as core::lookupTable lerps.
 HWY_INLINE V3 tableColour(const MarchInputs& in, const TableAt& at, const EntryPair& alpha) {
