@@ -12,6 +12,8 @@ endif()
 find_package(Threads REQUIRED)
 # Google Highway (Debian libhwy-dev): the CPU fast path's portable SIMD with runtime dispatch.
 find_package(hwy REQUIRED)
+# oneTBB (Debian libtbb-dev): the fast path's tile scheduling (work stealing).
+find_package(TBB REQUIRED)
 
 if(VOLCAST_BUILD_TESTS)
   if(VOLCAST_GTEST_SOURCE_DIR)

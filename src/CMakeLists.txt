@@ -29,7 +29,7 @@ target_link_libraries(volcast_accel PUBLIC volcast_model volcast_core PRIVATE Op
 file(GLOB VOLCAST_CPU_SOURCES CONFIGURE_DEPENDS cpu/*.cpp)
 add_library(volcast_cpu STATIC ${VOLCAST_CPU_SOURCES})
 target_link_libraries(volcast_cpu PUBLIC volcast_model volcast_core volcast_accel hwy::hwy
-                      PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
+                      PRIVATE OpenMP::OpenMP_CXX TBB::tbb volcast_warnings)
 target_compile_options(volcast_cpu PRIVATE -ffp-contract=off)
 # SSSE3-only CPUs (no SSE4.1) take the portable emulation; one target less to compile.
 target_compile_definitions(volcast_cpu PRIVATE HWY_DISABLED_TARGETS=HWY_SSSE3)

@@ -1,11 +1,13 @@
 #include "cpu/fast_renderer.h"
 
 #include <omp.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "volcast/error.h"
 
@@ -27,67 +29,110 @@ core::Vec4 isoLane(const Sampler& s, const core::TableClassifier& classify,
   return core::finishRay(classify, f.march, ray, f.background);
 }
 
-template <class T>
-CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rgba) {
-  const core::FrameParams& f = *ff.frame;
-  const core::TileGeometry& g = f.tiles;
-  const core::DenseGrid<T> sampler{ff.volume->as<T>(), f.dims, sampleScale(ff.volume->type())};
-  const core::TableClassifier classify{ff.table, ff.tableSize};
-  const PacketKernel& kernel = packetKernel();
-  const int lanes = kernel.lanes;
-  const core::RaySegment whole{0.0f, 3.0e38f};
-  const core::WorklistView* wl = ff.worklist;
-  const int tiles = g.tileCount(), rpt = g.regionsPerTile();
-  const int threads = ff.threads > 0 ? ff.threads : omp_get_num_procs();
+// What one thread counts over the tiles it renders.
+struct TileCounts {
   uint64_t samples = 0, skipped = 0, steps = 0;
-  int used = 1;
-#pragma omp parallel num_threads(threads) reduction(+ : samples, skipped, steps)
-  {
-#pragma omp single
-    used = omp_get_num_threads();
+};
+
+// One frame's tiles, each rendered packet by packet: rays set up, marched, pixels written.
+template <class T>
+class TileRenderer {
+ public:
+  TileRenderer(const FastFrame& ff, const MarchInputs& in, float* rgba)
+      : f_(*ff.frame),
+        in_(in),
+        rgba_(rgba),
+        sampler_{ff.volume->as<T>(), f_.dims, sampleScale(ff.volume->type())},
+        classify_{ff.table, ff.tableSize},
+        kernel_(packetKernel()),
+        wl_(ff.worklist) {}
+
+  void render(int tile, TileCounts& counts) const {
+    const core::TileGeometry& g = f_.tiles;
+    const int rpt = g.regionsPerTile(), lanes = kernel_.lanes;
     PacketRays rays;
     PacketState st;
     alignas(64) int32_t px[kMaxLanes] = {}, py[kMaxLanes] = {};
-#pragma omp for schedule(dynamic, 1)
-    for (int tile = 0; tile < tiles; ++tile) {
-      for (int local = 0; local < rpt; ++local) {
-        const int region = tile * rpt + local;
-        const core::PixelRect p = g.regionPixels(region);
-        if (p.empty()) continue;
-        const core::RaySegment* segs = &whole;
-        int count = 1;
-        if (wl) {
-          const int r = region - wl->firstRegion;
-          segs = wl->segments + wl->regionBegin[r];
-          count = int(wl->regionBegin[r + 1] - wl->regionBegin[r]);
+    for (int local = 0; local < rpt; ++local) {
+      const int region = tile * rpt + local;
+      const core::PixelRect p = g.regionPixels(region);
+      if (p.empty()) continue;
+      const core::RaySegment* segs = &whole_;
+      int count = 1;
+      if (wl_) {
+        const int r = region - wl_->firstRegion;
+        segs = wl_->segments + wl_->regionBegin[r];
+        count = int(wl_->regionBegin[r + 1] - wl_->regionBegin[r]);
+      }
+      const int w = p.x1 - p.x0, n = w * (p.y1 - p.y0);
+      for (int first = 0; first < n; first += lanes) {
+        const int m = std::min(lanes, n - first);
+        for (int j = 0; j < m; ++j) {
+          px[j] = p.x0 + (first + j) % w;
+          py[j] = p.y0 + (first + j) / w;
         }
-        const int w = p.x1 - p.x0, n = w * (p.y1 - p.y0);
-        for (int first = 0; first < n; first += lanes) {
-          const int m = std::min(lanes, n - first);
-          for (int j = 0; j < m; ++j) {
-            px[j] = p.x0 + (first + j) % w;
-            py[j] = p.y0 + (first + j) / w;
-          }
-          kernel.setup(f, px, py, m, rays);
-          kernel.march(in, rays, segs, count, st);
-          steps += uint64_t(st.steps);
-          for (int j = 0; j < m; ++j) {
-            float* out = rgba + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
-            core::Vec4 c = core::make4(st.r[j], st.g[j], st.b[j], st.a[j]);
-            if (st.crossed[j]) c = isoLane(sampler, classify, f, rays, st, j);
-            out[0] = c.x;
-            out[1] = c.y;
-            out[2] = c.z;
-            out[3] = c.w;
-            samples += uint64_t(st.samples[j]);
-            skipped += uint64_t(st.skipped[j]);
-          }
+        kernel_.setup(f_, px, py, m, rays);
+        kernel_.march(in_, rays, segs, count, st);
+        counts.steps += uint64_t(st.steps);
+        for (int j = 0; j < m; ++j) {
+          float* out = rgba_ + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
+          core::Vec4 c = core::make4(st.r[j], st.g[j], st.b[j], st.a[j]);
+          if (st.crossed[j]) c = isoLane(sampler_, classify_, f_, rays, st, j);
+          out[0] = c.x;
+          out[1] = c.y;
+          out[2] = c.z;
+          out[3] = c.w;
+          counts.samples += uint64_t(st.samples[j]);
+          counts.skipped += uint64_t(st.skipped[j]);
         }
       }
     }
   }
-  CpuFrameResult res{samples, uint64_t(g.imageWidth) * g.imageHeight, skipped, used};
-  res.laneSteps = steps * uint64_t(lanes);
+
+ private:
+  const core::FrameParams& f_;
+  const MarchInputs& in_;
+  float* rgba_;
+  core::DenseGrid<T> sampler_;
+  core::TableClassifier classify_;
+  const PacketKernel& kernel_;
+  const core::WorklistView* wl_;
+  core::RaySegment whole_{0.0f, 3.0e38f};  // no lists: each ray's whole box interval
+};
+
+// Tiles by oneTBB's work stealing (each worker splits its range, idle ones steal halves; workers
+// sleep instead of spinning when idle). Measured against OpenMP's dynamic schedule on the shared
+// 2-core VM (bench/cpu/NOTES.md): the same with 1 thread, 70-76 vs 85-108 ms with 2.
+template <class R>
+TileCounts forTiles(const R& r, int tiles, int threads, int& used) {
+  tbb::enumerable_thread_specific<TileCounts> counts;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& b) {
+      TileCounts& c = counts.local();
+      for (int tile = b.begin(); tile != b.end(); ++tile)
+        r.render(tile, c);
+    });
+  });
+  used = arena.max_concurrency();
+  TileCounts total;
+  for (const TileCounts& c : counts) {
+    total.samples += c.samples;
+    total.skipped += c.skipped;
+    total.steps += c.steps;
+  }
+  return total;
+}
+
+template <class T>
+CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rgba) {
+  const core::TileGeometry& g = ff.frame->tiles;
+  const TileRenderer<T> r(ff, in, rgba);
+  const int threads = ff.threads > 0 ? ff.threads : omp_get_num_procs();
+  int used = 1;
+  const TileCounts c = forTiles(r, g.tileCount(), threads, used);
+  CpuFrameResult res{c.samples, uint64_t(g.imageWidth) * g.imageHeight, c.skipped, used};
+  res.laneSteps = c.steps * uint64_t(packetKernel().lanes);
   return res;
 }
 
