@@ -60,36 +60,39 @@ struct Rows<uint8_t> {
   }
 };
 
+// 16-bit voxels: two to a 32-bit word, split by Half<T> (zero- or sign-extending).
+template <class T>
+struct Half;
 template <>
-struct Rows<uint16_t> {
+struct Half<uint16_t> {
   static HWY_INLINE void split(VU w, VF s, VF& lo, VF& hi) {
     lo = toFloat(hn::And(w, hn::Set(DU(), 0xFFFFu)), s);
     hi = toFloat(hn::ShiftRight<16>(w), s);
   }
-  static HWY_INLINE void quad(const uint8_t* base, VI off, VF s, VF q[4]) {
-    split(gatherWord(base, off), s, q[0], q[1]);
-    split(gatherWord(base, hn::Add(off, hn::Set(DI(), 4))), s, q[2], q[3]);
-  }
-  static HWY_INLINE void pair(const uint8_t* base, VI off, VF s, VF& a, VF& b) {
-    split(gatherWord(base, hn::Add(off, hn::Set(DI(), 2))), s, a, b);
-  }
 };
-
 template <>
-struct Rows<int16_t> {
+struct Half<int16_t> {
   static HWY_INLINE void split(VU w, VF s, VF& lo, VF& hi) {
     const VI v = hn::BitCast(DI(), w);
     lo = toFloat(hn::ShiftRight<16>(hn::ShiftLeft<16>(v)), s);  // arithmetic: sign-extends
     hi = toFloat(hn::ShiftRight<16>(v), s);
   }
+};
+
+template <class T>
+struct Rows16 {
   static HWY_INLINE void quad(const uint8_t* base, VI off, VF s, VF q[4]) {
-    split(gatherWord(base, off), s, q[0], q[1]);
-    split(gatherWord(base, hn::Add(off, hn::Set(DI(), 4))), s, q[2], q[3]);
+    Half<T>::split(gatherWord(base, off), s, q[0], q[1]);
+    Half<T>::split(gatherWord(base, hn::Add(off, hn::Set(DI(), 4))), s, q[2], q[3]);
   }
   static HWY_INLINE void pair(const uint8_t* base, VI off, VF s, VF& a, VF& b) {
-    split(gatherWord(base, hn::Add(off, hn::Set(DI(), 2))), s, a, b);
+    Half<T>::split(gatherWord(base, hn::Add(off, hn::Set(DI(), 2))), s, a, b);
   }
 };
+template <>
+struct Rows<uint16_t> : Rows16<uint16_t> {};
+template <>
+struct Rows<int16_t> : Rows16<int16_t> {};
 
 template <>
 struct Rows<float> {
