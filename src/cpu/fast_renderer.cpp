@@ -2,6 +2,7 @@
 
 #include <omp.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -106,7 +107,8 @@ class TileRenderer {
 template <class R>
 TileCounts forTiles(const R& r, int tiles, int threads, int& used) {
   tbb::enumerable_thread_specific<TileCounts> counts;
-  tbb::task_arena arena(threads);
+  // More than the machine has only oversubscribes (and makes TBB warn): cap at its concurrency.
+  tbb::task_arena arena(std::min(threads, tbb::info::default_concurrency()));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& b) {
       TileCounts& c = counts.local();

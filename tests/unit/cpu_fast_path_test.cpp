@@ -187,6 +187,20 @@ TEST(CpuFastPath, TheImageDoesNotDependOnTheThreadCount) {
   }
 }
 
+TEST(CpuFastPath, MatchesTheReferenceOnDegenerateVolumes) {
+  std::mt19937 rng(baseSeed() + 5);
+  for (const Dims d : {Dims{1, 17, 9}, Dims{13, 1, 1}, Dims{2, 2, 2}, Dims{1, 1, 1}}) {
+    for (const ModeCase& m : kModes) {
+      FastPathCase c = randomCase(VoxelType::U8, m.mode, m.shaded, rng);
+      c.volume = std::make_shared<Volume>(testing::randomVolume(d, VoxelType::U8, unsigned(rng())));
+      c.camera = Camera::orbit(*c.volume, 40, 25);
+      SCOPED_TRACE(std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) +
+                   " " + m.name);
+      testing::expectFastMatchesReference(c, EssMode::Conservative);
+    }
+  }
+}
+
 TEST(CpuFastPath, StatsNameThePathAndCountTheSkippedSamples) {
   auto v = std::make_shared<Volume>(testing::sparseBlobs(48, 4, 11));
   FastPathCase c{v, Camera::orbit(*v, 30, 20), TransferFunction::preset("phantom"), {}};
