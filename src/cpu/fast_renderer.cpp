@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "volcast/error.h"
 
@@ -75,16 +76,24 @@ class TileRenderer {
         kernel_.setup(f_, px, py, m, rays);
         kernel_.march(in_, rays, segs, count, st);
         counts.steps += uint64_t(st.steps);
+        for (int j = 0; j < m;) {  // runs of lanes on one image row: one copy each
+          int run = 1;
+          while (j + run < m && py[j + run] == py[j])
+            ++run;
+          std::memcpy(rgba_ + (size_t(py[j]) * g.imageWidth + px[j]) * 4, st.rgba + 4 * j,
+                      sizeof(float) * 4 * size_t(run));
+          j += run;
+        }
         for (int j = 0; j < m; ++j) {
+          counts.samples += uint64_t(st.samples[j]);
+          counts.skipped += uint64_t(st.skipped[j]);
+          if (!st.crossed[j]) continue;
+          const core::Vec4 c = isoLane(sampler_, classify_, f_, rays, st, j);
           float* out = rgba_ + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
-          core::Vec4 c = core::make4(st.r[j], st.g[j], st.b[j], st.a[j]);
-          if (st.crossed[j]) c = isoLane(sampler_, classify_, f_, rays, st, j);
           out[0] = c.x;
           out[1] = c.y;
           out[2] = c.z;
           out[3] = c.w;
-          counts.samples += uint64_t(st.samples[j]);
-          counts.skipped += uint64_t(st.skipped[j]);
         }
       }
     }

@@ -29,7 +29,7 @@ struct alignas(64) PacketRays {
 // What the march leaves per lane: the pixel (core::finishRay over the background), except for a
 // lane that crossed the iso value, whose hit the driver refines and shades (core::isoHit).
 struct alignas(64) PacketState {
-  alignas(64) float r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
+  alignas(64) float rgba[4 * kMaxLanes];  // interleaved, lane by lane
   alignas(64) int32_t samples[kMaxLanes];
   alignas(64) int32_t skipped[kMaxLanes];  // samples the skip grid proved could not matter
   // Iso: the lane crossed the iso value between lattice samples ta (value va) and tb.

@@ -300,10 +300,10 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   }
   const core::Vec4 bg = in.background;  // core::overBackground
   const VF w = hn::Sub(one, aa);
-  hn::Store(hn::Add(ar, hn::Mul(w, hn::Set(df, bg.x))), df, out.r);
-  hn::Store(hn::Add(ag, hn::Mul(w, hn::Set(df, bg.y))), df, out.g);
-  hn::Store(hn::Add(ab, hn::Mul(w, hn::Set(df, bg.z))), df, out.b);
-  hn::Store(hn::Add(aa, hn::Mul(w, hn::Set(df, bg.w))), df, out.a);
+  hn::StoreInterleaved4(hn::Add(ar, hn::Mul(w, hn::Set(df, bg.x))),
+                        hn::Add(ag, hn::Mul(w, hn::Set(df, bg.y))),
+                        hn::Add(ab, hn::Mul(w, hn::Set(df, bg.z))),
+                        hn::Add(aa, hn::Mul(w, hn::Set(df, bg.w))), df, out.rgba);
   hn::Store(samples, di, out.samples);
   hn::Store(skipped, di, out.skipped);
   hn::Store(hn::IfThenElseZero(toI(crossed), hn::Set(di, 1)), di, out.crossed);
