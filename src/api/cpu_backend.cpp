@@ -100,11 +100,14 @@ class CpuRenderer final : public Renderer {
       // the work lists leave out (independent of early termination; 0 without skipping).
       // The fast path counts the samples it skipped (their sum with those taken is the no-skip
       // count, early termination included).
-      if (fast) {
+      // With corner lists, the lists' estimate (what they leave out is counted nowhere).
+      if (lists) {
+        stats->skippedFraction = built.skippedEstimate();
+      } else if (fast) {
         const double all = double(r.samples + r.skipped);
         stats->skippedFraction = all > 0 ? double(r.skipped) / all : 0.0;
       } else {
-        stats->skippedFraction = lists ? built.skippedEstimate() : 0.0;
+        stats->skippedFraction = 0.0;
       }
       stats->backend = "cpu";
       stats->device = deviceName();

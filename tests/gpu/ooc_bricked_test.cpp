@@ -347,6 +347,7 @@ TEST(OocGpu, WorkListsAndBricksTogether) {
   double skipped = 0;
   for (Scene s : scenesOf("blobs-ess", v, tf)) {
     s.options.ess = EssMode::Conservative;
+    s.options.cpuPath = CpuPath::Reference;  // strict parity is with the scalar core march
     const Image ref = renderWith(*cpu, s);
     RenderStats st;
     expectStrict(s, ref, renderWith(*r, s, &st));

@@ -122,7 +122,9 @@ TEST(RenderDeterminism, SameImageForAnyThreadCountInEveryMode) {
       o.threads = t;
       RenderStats stats;
       images.push_back(r->render(cam, tf, o, &stats));
-      EXPECT_EQ(stats.threads, t);
+      // The fast path (the default) runs at most as many threads as the machine has.
+      EXPECT_GE(stats.threads, 1);
+      EXPECT_LE(stats.threads, t);
     }
     for (size_t i = 1; i < images.size(); ++i) {
       EXPECT_TRUE(identical(images[0], images[i]))
