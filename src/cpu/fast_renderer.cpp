@@ -23,7 +23,6 @@ template <class Sampler>
 core::Vec4 isoLane(const Sampler& s, const core::TableClassifier& classify,
                    const core::FrameParams& f, const PacketRays& r, const PacketState& st, int j) {
   core::RayState ray;
-  ray.samples = unsigned(st.samples[j]);
   const core::Ray idx{core::make3(r.ox[j], r.oy[j], r.oz[j]),
                       core::make3(r.dx[j], r.dy[j], r.dz[j])};
   core::isoHit(s, classify, f.march, idx, core::make3(r.ex[j], r.ey[j], r.ez[j]), st.ta[j],
@@ -76,6 +75,8 @@ class TileRenderer {
         kernel_.setup(f_, px, py, m, rays);
         kernel_.march(in_, rays, segs, count, st);
         counts.steps += uint64_t(st.steps);
+        counts.samples += uint64_t(st.samples);
+        counts.skipped += uint64_t(st.skipped);
         for (int j = 0; j < m;) {  // runs of lanes on one image row: one copy each
           int run = 1;
           while (j + run < m && py[j + run] == py[j])
@@ -85,8 +86,6 @@ class TileRenderer {
           j += run;
         }
         for (int j = 0; j < m; ++j) {
-          counts.samples += uint64_t(st.samples[j]);
-          counts.skipped += uint64_t(st.skipped[j]);
           if (!st.crossed[j]) continue;
           const core::Vec4 c = isoLane(sampler_, classify_, f_, rays, st, j);
           float* out = rgba_ + (size_t(py[j]) * g.imageWidth + px[j]) * 4;

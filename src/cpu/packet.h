@@ -30,8 +30,8 @@ struct alignas(64) PacketRays {
 // lane that crossed the iso value, whose hit the driver refines and shades (core::isoHit).
 struct alignas(64) PacketState {
   alignas(64) float rgba[4 * kMaxLanes];  // interleaved, lane by lane
-  alignas(64) int32_t samples[kMaxLanes];
-  alignas(64) int32_t skipped[kMaxLanes];  // samples the skip grid proved could not matter
+  int64_t samples = 0;                    // over the lanes
+  int64_t skipped = 0;                    // samples the skip grid proved could not matter
   // Iso: the lane crossed the iso value between lattice samples ta (value va) and tb.
   alignas(64) int32_t crossed[kMaxLanes];
   alignas(64) float ta[kMaxLanes], va[kMaxLanes], tb[kMaxLanes];

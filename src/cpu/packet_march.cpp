@@ -174,7 +174,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   VF maxV = hn::Set(df, -3.0e38f), prevV = zero;
   VF crossTa = zero, crossVa = zero, crossTb = zero;
   VI nextK = hn::Set(di, -2147483647), prevK = hn::Set(di, -2147483647);
-  VI samples = hn::Zero(di), skipped = hn::Zero(di);
+  MF sampled = hn::FirstN(df, 0);  // lanes that took a sample (MIP's finish needs it)
+  int64_t samples = 0, skipped = 0;
   MF done = hn::Not(l.live), crossed = hn::FirstN(df, 0);
   const bool skipping = in.skipLevels > 0;
   const VF prefetchDistance = hn::Set(df, kPrefetchSteps * m.dt);
@@ -222,8 +223,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           if (!hn::AllFalse(di, pending)) next = std::min(next, laneMin(kb, pending));
           const auto a = toI(act);
           const VI last = hn::Min(hn::Set(di, next - 1), ke);
-          skipped =
-              hn::Add(skipped, hn::IfThenElseZero(a, hn::Add(hn::Sub(last, kv), hn::Set(di, 1))));
+          skipped += hn::GetLane(hn::SumOfLanes(
+              di, hn::IfThenElseZero(a, hn::Add(hn::Sub(last, kv), hn::Set(di, 1)))));
           if (kKind == kIso) {
             prevK = hn::IfThenElse(a, last, prevK);
             const VF side = hn::IfThenElse(toF(hn::Eq(cls, hn::Set(di, SkipGrid::kSkipBelow))),
@@ -235,7 +236,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
         }
       }
       prefetchAhead(in, l, t, prefetchDistance);
-      samples = hn::Add(samples, hn::IfThenElseZero(toI(act), hn::Set(di, 1)));
+      samples += int64_t(hn::CountTrue(df, act));
+      if (kKind == kMip) sampled = hn::Or(sampled, act);
       ++out.steps;
       if (kKind == kDvrFlat || kKind == kDvrShaded) {
         CellRows r;
@@ -291,7 +293,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
     nextK = hn::IfThenElse(toI(valid), hn::Max(kb, hn::Add(ke, hn::Set(di, 1))), nextK);
   }
   if (kKind == kMip) {  // core::finishRay: the TF at the maximum, when any sample was taken
-    const MF any = toF(hn::Gt(samples, hn::Zero(di)));
+    const MF any = sampled;
     const TableAt at = tableAt(in, maxV);
     ar = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 0), at.f));
     ag = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 1), at.f));
@@ -304,8 +306,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
                         hn::Add(ag, hn::Mul(w, hn::Set(df, bg.y))),
                         hn::Add(ab, hn::Mul(w, hn::Set(df, bg.z))),
                         hn::Add(aa, hn::Mul(w, hn::Set(df, bg.w))), df, out.rgba);
-  hn::Store(samples, di, out.samples);
-  hn::Store(skipped, di, out.skipped);
+  out.samples = samples;
+  out.skipped = skipped;
   hn::Store(hn::IfThenElseZero(toI(crossed), hn::Set(di, 1)), di, out.crossed);
   hn::Store(crossTa, df, out.ta);
   hn::Store(crossVa, df, out.va);
