@@ -1,0 +1,224 @@
+#include "cpu/fast_renderer.h"
+
+#include <omp.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "volcast/error.h"
+
+namespace volcast::cpu {
+
+namespace {
+
+// The scalar end of a lane that crossed the iso value: the hit refined and shaded on the
+// reference sampler (core::isoHit), then core::finishRay, as core::renderPixelFromSegments ends.
+template <class Sampler>
+core::Vec4 isoLane(const Sampler& s, const core::TableClassifier& classify,
+                   const core::FrameParams& f, const PacketRays& r, const PacketState& st, int j) {
+  core::RayState ray;
+  const core::Ray idx{core::make3(r.ox[j], r.oy[j], r.oz[j]),
+                      core::make3(r.dx[j], r.dy[j], r.dz[j])};
+  core::isoHit(s, classify, f.march, idx, core::make3(r.ex[j], r.ey[j], r.ez[j]), st.ta[j],
+               st.va[j], st.tb[j], ray);
+  return core::finishRay(classify, f.march, ray, f.background);
+}
+
+// What one thread counts over the tiles it renders.
+struct TileCounts {
+  uint64_t samples = 0, skipped = 0, steps = 0;
+};
+
+// One frame's tiles, each rendered packet by packet: rays set up, marched, pixels written.
+template <class T>
+class TileRenderer {
+ public:
+  TileRenderer(const FastFrame& ff, const MarchInputs& in, float* rgba)
+      : f_(*ff.frame),
+        in_(in),
+        rgba_(rgba),
+        sampler_{ff.volume->as<T>(), f_.dims, sampleScale(ff.volume->type())},
+        classify_{ff.table, ff.tableSize},
+        kernel_(packetKernel()),
+        wl_(ff.worklist) {}
+
+  void render(int tile, TileCounts& counts) const {
+    const core::TileGeometry& g = f_.tiles;
+    const int rpt = g.regionsPerTile(), lanes = kernel_.lanes;
+    PacketRays rays;
+    PacketState st;
+    alignas(64) int32_t px[kMaxLanes] = {}, py[kMaxLanes] = {};
+    for (int local = 0; local < rpt; ++local) {
+      const int region = tile * rpt + local;
+      const core::PixelRect p = g.regionPixels(region);
+      if (p.empty()) continue;
+      const core::RaySegment* segs = &whole_;
+      int count = 1;
+      if (wl_) {
+        const int r = region - wl_->firstRegion;
+        segs = wl_->segments + wl_->regionBegin[r];
+        count = int(wl_->regionBegin[r + 1] - wl_->regionBegin[r]);
+      }
+      const int w = p.x1 - p.x0, n = w * (p.y1 - p.y0);
+      for (int first = 0; first < n; first += lanes) {
+        const int m = std::min(lanes, n - first);
+        for (int j = 0; j < m; ++j) {
+          px[j] = p.x0 + (first + j) % w;
+          py[j] = p.y0 + (first + j) / w;
+        }
+        kernel_.setup(f_, px, py, m, rays);
+        kernel_.march(in_, rays, segs, count, st);
+        counts.steps += uint64_t(st.steps);
+        counts.samples += uint64_t(st.samples);
+        counts.skipped += uint64_t(st.skipped);
+        for (int j = 0; j < m;) {  // runs of lanes on one image row: one copy each
+          int run = 1;
+          while (j + run < m && py[j + run] == py[j])
+            ++run;
+          std::memcpy(rgba_ + (size_t(py[j]) * g.imageWidth + px[j]) * 4, st.rgba + 4 * j,
+                      sizeof(float) * 4 * size_t(run));
+          j += run;
+        }
+        for (int j = 0; j < m; ++j) {
+          if (!st.crossed[j]) continue;
+          const core::Vec4 c = isoLane(sampler_, classify_, f_, rays, st, j);
+          float* out = rgba_ + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
+          out[0] = c.x;
+          out[1] = c.y;
+          out[2] = c.z;
+          out[3] = c.w;
+        }
+      }
+    }
+  }
+
+ private:
+  const core::FrameParams& f_;
+  const MarchInputs& in_;
+  float* rgba_;
+  core::DenseGrid<T> sampler_;
+  core::TableClassifier classify_;
+  const PacketKernel& kernel_;
+  const core::WorklistView* wl_;
+  core::RaySegment whole_{0.0f, 3.0e38f};  // no lists: each ray's whole box interval
+};
+
+// Tiles by oneTBB's work stealing (each worker splits its range, idle ones steal halves; workers
+// sleep instead of spinning when idle). Measured against OpenMP's dynamic schedule on the shared
+// 2-core VM (bench/cpu/NOTES.md): the same with 1 thread, 70-76 vs 85-108 ms with 2.
+template <class R>
+TileCounts forTiles(const R& r, int tiles, int threads, int& used) {
+  tbb::enumerable_thread_specific<TileCounts> counts;
+  // More than the machine has only oversubscribes (and makes TBB warn): cap at its concurrency.
+  tbb::task_arena arena(std::min(threads, tbb::info::default_concurrency()));
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& b) {
+      TileCounts& c = counts.local();
+      for (int tile = b.begin(); tile != b.end(); ++tile)
+        r.render(tile, c);
+    });
+  });
+  used = arena.max_concurrency();
+  TileCounts total;
+  for (const TileCounts& c : counts) {
+    total.samples += c.samples;
+    total.skipped += c.skipped;
+    total.steps += c.steps;
+  }
+  return total;
+}
+
+template <class T>
+CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rgba) {
+  const core::TileGeometry& g = ff.frame->tiles;
+  const TileRenderer<T> r(ff, in, rgba);
+  const int threads = ff.threads > 0 ? ff.threads : omp_get_num_procs();
+  int used = 1;
+  const TileCounts c = forTiles(r, g.tileCount(), threads, used);
+  CpuFrameResult res{c.samples, uint64_t(g.imageWidth) * g.imageHeight, c.skipped, used};
+  res.laneSteps = c.steps * uint64_t(packetKernel().lanes);
+  return res;
+}
+
+}  // namespace
+
+void PackedColours::pack(const core::Vec4* table, int size) {
+  words.resize(size_t(size));
+  for (int i = 0; i < size; ++i) {
+    const core::Vec4 e = table[i];
+    const float inv = e.w > 0 ? 1.0f / e.w : 0.0f;
+    auto code = [&](float premultiplied, float codes) {
+      return uint32_t(std::lround(std::clamp(premultiplied * inv, 0.0f, 1.0f) * codes));
+    };
+    words[size_t(i)] = code(e.x, 2047) | (code(e.y, 2047) << 11) | (code(e.z, 1023) << 22);
+  }
+}
+
+namespace {
+const PacketKernel* testKernel = nullptr;
+}  // namespace
+
+const PacketKernel& packetKernel() {
+  static const PacketKernel k = choosePacketKernel();
+  return testKernel ? *testKernel : k;
+}
+
+void setPacketKernelForTest(const PacketKernel* kernel) {
+  testKernel = kernel;
+}
+
+CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
+  const core::FrameParams& f = *ff.frame;
+  const PaddedVolume& pv = *ff.padded;
+  if (pv.empty() || pv.source() != ff.volume->data() || pv.type() != ff.volume->type()) {
+    throw Error(ErrorKind::Usage, "fast CPU path: the padded volume is not the frame's volume");
+  }
+  MarchInputs in;
+  in.voxels = pv.base();
+  in.type = int(pv.type());
+  in.xBytes = int(pv.strideX());
+  in.yBytes = int(pv.strideY());
+  in.zBytes = int(pv.strideZ());
+  const bool paired = pv.layout() == PaddedVolume::Layout::PairedRows;
+  in.bias = int(paired ? pv.byteOffset(0, 0, 0) : pv.byteOffset(-1, 0, 0));
+  in.dims = pv.dims();
+  in.scale = sampleScale(pv.type());
+  in.table = ff.table;
+  in.tableSize = ff.tableSize;
+  thread_local PackedColours colours;
+  colours.pack(ff.table, ff.tableSize);
+  in.packedRgb = colours.words.data();
+  in.march = f.march;
+  in.background = f.background;
+  if (ff.ranges && ff.ranges->usesThresholds() && f.march.mode == core::Mode::Dvr) {
+    in.visibleLo = ff.ranges->neededHiMin();
+    in.visibleHi = ff.ranges->neededLoMax();
+  }
+  if (ff.skip && ff.skip->usable) {
+    in.skipLevels = ff.skip->levels;
+    for (int l = 0; l < in.skipLevels; ++l) {
+      in.skip[l] = ff.skip->cls[l].data();
+      in.skipDims[l] = ff.skip->dims[l];
+    }
+    in.skipShift = ff.skip->shift;
+  }
+  switch (pv.type()) {
+    case VoxelType::U8:
+      return renderTiles<uint8_t>(ff, in, rgba);
+    case VoxelType::U16:
+      return renderTiles<uint16_t>(ff, in, rgba);
+    case VoxelType::I16:
+      return renderTiles<int16_t>(ff, in, rgba);
+    case VoxelType::F32:
+      return renderTiles<float>(ff, in, rgba);
+  }
+  return {};
+}
+
+}  // namespace volcast::cpu

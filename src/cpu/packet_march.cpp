@@ -1,0 +1,387 @@
+// The fast path's march (SIMD across the rays of a packet, Highway with runtime dispatch): the
+// loop of core::renderPixelFromSegments / core::marchSegment run for every lane at once. All
+// lanes step through the same lattice index k of the packet's shared segments; a lane takes the
+// sample k when k lies in its own [kBegin, kEnd] of the segment and it is not done, exactly the
+// samples the reference takes for that pixel. Where every active lane's sample falls in a leaf of
+// the skip grid that cannot change the image, the packet jumps to the first lattice index past
+// those leaves (see the exactness argument at skipTo).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "cpu/packet_march.cpp"
+#include <hwy/cache_control.h>
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <climits>
+#include <cstdint>
+
+#include "cpu/packet.h"
+#include "cpu/packet_kernel.h"
+#include "cpu/packet_sample-inl.h"
+#include "cpu/skip_grid.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace volcast::cpu::HWY_NAMESPACE {
+
+enum Kind { kDvrFlat, kDvrShaded, kMip, kIso };
+
+HWY_INLINE int laneMin(VI v, hn::Mask<DI> m) {
+  return hn::GetLane(hn::MinOfLanes(DI(), hn::IfThenElse(m, v, hn::Set(DI(), INT_MAX))));
+}
+HWY_INLINE int laneMax(VI v, hn::Mask<DI> m) {
+  return hn::GetLane(hn::MaxOfLanes(DI(), hn::IfThenElse(m, v, hn::Set(DI(), INT_MIN))));
+}
+HWY_INLINE hn::Mask<DI> toI(MF m) {
+  return hn::RebindMask(DI(), m);
+}
+HWY_INLINE MF toF(hn::Mask<DI> m) {
+  return hn::RebindMask(DF(), m);
+}
+
+// The lanes' rays, loaded once per packet.
+struct Lanes {
+  V3 o, d, toEye, toLight, half;
+  V3 invD;  // 1 / d (infinite on an axis the ray does not move along)
+  VF t0, t1, tBase, delta, dt, invDt;
+  MF live;
+};
+
+HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt) {
+  const DF df;
+  Lanes l;
+  l.o = V3{hn::Load(df, r.ox), hn::Load(df, r.oy), hn::Load(df, r.oz)};
+  l.d = V3{hn::Load(df, r.dx), hn::Load(df, r.dy), hn::Load(df, r.dz)};
+  l.toEye = V3{hn::Load(df, r.ex), hn::Load(df, r.ey), hn::Load(df, r.ez)};
+  l.toLight = V3{hn::Load(df, r.lx), hn::Load(df, r.ly), hn::Load(df, r.lz)};
+  l.half = V3{hn::Load(df, r.hx), hn::Load(df, r.hy), hn::Load(df, r.hz)};
+  l.t0 = hn::Load(df, r.t0);
+  l.t1 = hn::Load(df, r.t1);
+  l.tBase = hn::Load(df, r.tBase);
+  l.delta = hn::Load(df, r.delta);
+  l.dt = hn::Set(df, dt);
+  l.invDt = hn::Set(df, 1.0f / dt);
+  const VF one = hn::Set(df, 1.0f);
+  l.invD = V3{hn::Div(one, l.d.x), hn::Div(one, l.d.y), hn::Div(one, l.d.z)};
+  l.live = toF(hn::Ne(hn::Load(DI(), r.live), hn::Zero(DI())));
+  return l;
+}
+
+// The class at a node of one skip level (SkipGrid::cls), by 32-bit gathers of its byte.
+HWY_INLINE VI classAt(const MarchInputs& in, int level, VI x, VI y, VI z) {
+  const DI di;
+  const core::Int3 d = in.skipDims[level];
+  const VI idx = hn::Add(hn::Mul(hn::Add(hn::Mul(z, hn::Set(di, d.y)), y), hn::Set(di, d.x)), x);
+  return hn::BitCast(di, hn::And(gatherWord(in.skip[level], idx), hn::Set(DU(), 0xFFu)));
+}
+
+// The leaf (level-0 node) of each lane's sample: its clamped cell >> log2 B, clamped to the grid.
+HWY_INLINE void leafOf(const MarchInputs& in, const Cell& c, VI leaf[3]) {
+  const DI di;
+  const VI z = hn::Zero(di);
+  const core::Int3 d = in.skipDims[0];
+  leaf[0] = hn::Min(hn::ShiftRightSame(hn::Max(c.ix, z), in.skipShift), hn::Set(di, d.x - 1));
+  leaf[1] = hn::Min(hn::ShiftRightSame(hn::Max(c.iy, z), in.skipShift), hn::Set(di, d.y - 1));
+  leaf[2] = hn::Min(hn::ShiftRightSame(hn::Max(c.iz, z), in.skipShift), hn::Set(di, d.z - 1));
+}
+
+// One axis of the slab test against the lane's node box shrunk by delta. node: the node index
+// on this axis at the lane's level, side: log2 of the node side, last: the level's last index
+// (nodes at either end of the grid reach to infinity there: clamped cells fall into them).
+HWY_INLINE void nodeSlab(VI node, VI side, VI last, VF o, VF invD, VF delta, VF& enter, VF& exit) {
+  const DF df;
+  const DI di;
+  const VF inf = hn::Set(df, 3.0e38f);
+  const VF lo0 = hn::ConvertTo(df, (node << side));
+  const VF hi0 = hn::ConvertTo(df, (hn::Add(node, hn::Set(di, 1)) << side));
+  const VF lo = hn::IfThenElse(toF(hn::Eq(node, hn::Zero(di))), hn::Neg(inf), hn::Add(lo0, delta));
+  const VF hi = hn::IfThenElse(toF(hn::Eq(node, last)), inf, hn::Sub(hi0, delta));
+  const VF ta = hn::Mul(hn::Sub(lo, o), invD), tb = hn::Mul(hn::Sub(hi, o), invD);
+  const MF flat = hn::IsInf(invD);  // p stays o exactly on this axis: no constraint
+  enter = hn::Max(enter, hn::IfThenElse(flat, hn::Neg(inf), hn::Min(ta, tb)));
+  exit = hn::Min(exit, hn::IfThenElse(flat, inf, hn::Max(ta, tb)));
+}
+
+// Why skipping is exact: every lane that takes sample k has it in a leaf of class != kNeeded
+// (checked on the very position the sample would be read at), and so in every coarser node
+// holding that leaf that is not kNeeded either. Its later samples up to the exit of the
+// coarsest such node's box shrunk by delta -- the rounding allowance of positions, far above the
+// few ulps by which a computed sample point and a slab parameter can be off -- lie in the same
+// node when sample k itself lies in the shrunk box; otherwise only sample k is skipped. DVR:
+// those samples have zero opacity and the reference composites nothing for them; MIP: they are
+// below every visible value, so the visible maximum (or the background) is unchanged; iso: they
+// lie on the side of the iso value of the lane's previous sample (checked), so no crossing is
+// among them, and the lane's previous sample becomes the last of them with that side.
+HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const VI leaf[3], VF t, MF act,
+                      int k) {
+  const DF df;
+  const DI di;
+  VI level = hn::Zero(di);
+  for (int lv = 1; lv < in.skipLevels; ++lv) {  // the coarsest empty level per lane
+    const VI c = classAt(in, lv, hn::ShiftRightSame(leaf[0], lv), hn::ShiftRightSame(leaf[1], lv),
+                         hn::ShiftRightSame(leaf[2], lv));
+    const auto up = hn::And(hn::Ne(c, hn::Zero(di)), hn::Eq(level, hn::Set(di, lv - 1)));
+    level = hn::IfThenElse(up, hn::Set(di, lv), level);
+  }
+  const VI side = hn::Add(level, hn::Set(di, in.skipShift));
+  VF enter = hn::Set(df, -3.0e38f), exit = hn::Set(df, 3.0e38f);
+  const VF o[3] = {l.o.x, l.o.y, l.o.z}, inv[3] = {l.invD.x, l.invD.y, l.invD.z};
+  for (int a = 0; a < 3; ++a) {
+    VI last = hn::Set(di, (&in.skipDims[0].x)[a] - 1);
+    for (int lv = 1; lv < in.skipLevels; ++lv)
+      last = hn::IfThenElse(hn::Eq(level, hn::Set(di, lv)),
+                            hn::Set(di, (&in.skipDims[lv].x)[a] - 1), last);
+    nodeSlab((leaf[a] >> level), side, last, o[a], inv[a], l.delta, enter, exit);
+  }
+  const VF q = hn::Min(hn::Ceil(hn::Mul(hn::Sub(exit, l.tBase), l.invDt)), hn::Set(df, 1.0e9f));
+  const VI next = hn::Max(hn::ConvertTo(di, q), hn::Set(di, k + 1));
+  const MF inside = hn::Le(enter, t);
+  const VI jump = hn::IfThenElse(toI(inside), next, hn::Set(di, k + 1));
+  return laneMin(jump, toI(act));
+}
+
+// Prefetches the cells kPrefetchSteps lattice steps ahead for four of the packet's lanes (its
+// first and last, two between): a ray that crosses slices leaves the hardware prefetchers
+// behind. Measured (NOTES.md): 10-16 % off a frame; 3, 6 or 12 steps ahead make no difference.
+constexpr float kPrefetchSteps = 6;
+HWY_INLINE void prefetchAhead(const MarchInputs& in, const Lanes& l, VF t, VF ahead) {
+  const DI di;
+  const VF ta = hn::Add(t, ahead);
+  const VI x = hn::ConvertTo(di, hn::Add(l.o.x, hn::Mul(l.d.x, ta)));
+  const VI y = hn::ConvertTo(di, hn::Add(l.o.y, hn::Mul(l.d.y, ta)));
+  const VI z = hn::ConvertTo(di, hn::Add(l.o.z, hn::Mul(l.d.z, ta)));
+  const VI off =
+      hn::Add(hn::Add(hn::Mul(z, hn::Set(di, in.zBytes)), hn::Mul(y, hn::Set(di, in.yBytes))),
+              hn::Add(hn::Mul(x, hn::Set(di, in.xBytes)), hn::Set(di, in.bias)));
+  alignas(64) int32_t o[kMaxLanes];
+  hn::Store(off, di, o);
+  const uintptr_t base = reinterpret_cast<uintptr_t>(in.voxels);
+  const int last = int(hn::Lanes(di)) - 1;
+  for (const int j : {0, last / 3, 2 * last / 3, last}) {
+    hwy::Prefetch(reinterpret_cast<const uint8_t*>(base + uintptr_t(int64_t(o[j]))));
+    hwy::Prefetch(reinterpret_cast<const uint8_t*>(base + uintptr_t(int64_t(o[j]) + in.zBytes)));
+  }
+}
+
+template <class L, int kKind>
+HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
+                            const core::RaySegment* segs, int count, PacketState& out) {
+  const DF df;
+  const DI di;
+  const core::MarchParams& m = in.march;
+  const Lanes l = loadLanes(rays, m.dt);
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  const VF iso = hn::Set(df, m.isoValue), term = hn::Set(df, m.termination);
+  VF ar = zero, ag = zero, ab = zero, aa = zero;
+  VF maxV = hn::Set(df, -3.0e38f), prevV = zero;
+  VF crossTa = zero, crossVa = zero, crossTb = zero;
+  VI nextK = hn::Set(di, -2147483647), prevK = hn::Set(di, -2147483647);
+  MF sampled = hn::FirstN(df, 0);  // lanes that took a sample (MIP's finish needs it)
+  int64_t samples = 0, skipped = 0;
+  MF done = hn::Not(l.live), crossed = hn::FirstN(df, 0);
+  const bool skipping = in.skipLevels > 0;
+  const VF prefetchDistance = hn::Set(df, kPrefetchSteps * m.dt);
+  const VF visibleLo = hn::Set(df, in.visibleLo), visibleHi = hn::Set(df, in.visibleHi);
+  out.steps = 0;
+  bool checkSkip = true;  // DVR: only while the last samples composited nothing
+
+  for (int s = 0; s < count && !hn::AllTrue(df, done); ++s) {
+    const VF t0 = hn::Max(hn::Set(df, segs[s].t0), l.t0),
+             t1 = hn::Min(hn::Set(df, segs[s].t1), l.t1);
+    const MF valid = hn::AndNot(done, hn::Le(t0, t1));
+    if (hn::AllFalse(df, valid)) continue;
+    const VI kb = hn::Max(hn::ConvertTo(di, hn::Ceil(hn::Div(hn::Sub(t0, l.tBase), l.dt))), nextK);
+    const VI ke = hn::ConvertTo(di, hn::Floor(hn::Div(hn::Sub(t1, l.tBase), l.dt)));
+    int k = laneMin(kb, toI(valid));
+    const int kHi = laneMax(ke, toI(valid));
+    while (k <= kHi) {
+      const VI kv = hn::Set(di, k);
+      const MF inRange = toF(hn::Not(hn::Or(hn::Gt(kb, kv), hn::Gt(kv, ke))));
+      const MF act = hn::AndNot(done, hn::And(valid, inRange));
+      if (hn::AllFalse(df, act)) {  // the live lanes start later or have finished
+        const auto pending = hn::And(toI(hn::AndNot(done, valid)), hn::Gt(kb, kv));
+        if (hn::AllFalse(di, pending)) break;
+        k = laneMin(kb, pending);
+        continue;
+      }
+      const VF t = hn::Add(l.tBase, hn::Mul(hn::Set(df, float(k)), l.dt));
+      const Cell c = cellAt(in, hn::Add(l.o.x, hn::Mul(l.d.x, t)),
+                            hn::Add(l.o.y, hn::Mul(l.d.y, t)), hn::Add(l.o.z, hn::Mul(l.d.z, t)));
+      if (skipping && checkSkip) {
+        VI leaf[3];
+        leafOf(in, c, leaf);
+        const VI cls = classAt(in, 0, leaf[0], leaf[1], leaf[2]);
+        auto can = hn::Ne(cls, hn::Zero(di));
+        if (kKind == kIso) {  // a lane whose previous sample is on the other side must look
+          const auto below = hn::Eq(cls, hn::Set(di, SkipGrid::kSkipBelow));
+          const auto prevBelow = toI(hn::Lt(prevV, iso));
+          const auto consecutive = hn::Eq(prevK, hn::Sub(kv, hn::Set(di, 1)));
+          const auto sameSide = hn::Not(hn::Xor(below, prevBelow));
+          can = hn::And(can, hn::Or(hn::Not(consecutive), sameSide));
+        }
+        if (hn::AllTrue(di, hn::Or(can, hn::Not(toI(act))))) {
+          int next = skipTo(in, l, leaf, t, act, k);
+          const auto pending = hn::And(toI(hn::AndNot(done, valid)), hn::Gt(kb, kv));
+          if (!hn::AllFalse(di, pending)) next = std::min(next, laneMin(kb, pending));
+          const auto a = toI(act);
+          const VI last = hn::Min(hn::Set(di, next - 1), ke);
+          skipped += hn::GetLane(hn::SumOfLanes(
+              di, hn::IfThenElseZero(a, hn::Add(hn::Sub(last, kv), hn::Set(di, 1)))));
+          if (kKind == kIso) {
+            prevK = hn::IfThenElse(a, last, prevK);
+            const VF side = hn::IfThenElse(toF(hn::Eq(cls, hn::Set(di, SkipGrid::kSkipBelow))),
+                                           hn::Set(df, -3.0e38f), hn::Set(df, 3.0e38f));
+            prevV = hn::IfThenElse(act, side, prevV);
+          }
+          k = next;
+          continue;
+        }
+      }
+      prefetchAhead(in, l, t, prefetchDistance);
+      samples += int64_t(hn::CountTrue(df, act));
+      if (kKind == kMip) sampled = hn::Or(sampled, act);
+      ++out.steps;
+      if (kKind == kDvrFlat || kKind == kDvrShaded) {
+        CellRows r;
+        readCell<L, kKind == kDvrShaded>(in, c, r);
+        // Values the range table proves invisible need no lookup (their opacity is 0).
+        const MF maybe =
+            hn::And(act, hn::And(hn::Ge(r.value, visibleLo), hn::Le(r.value, visibleHi)));
+        checkSkip = true;
+        if (!hn::AllFalse(df, maybe)) {
+          const TableAt at = tableAt(in, r.value);
+          const EntryPair alphas = tableEntries(in, at, 3);
+          const VF alpha = lerp(alphas.a, alphas.b, at.f);
+          const MF paint = hn::And(act, hn::Gt(alpha, zero));
+          checkSkip = hn::AllFalse(df, paint);
+          if (!checkSkip) {
+            V3 rgb = tableColour(in, at, alphas);
+            if (kKind == kDvrShaded) {
+              const V3 g = gradient<L>(in, c, r);
+              rgb = blinnPhong(in, rgb, alpha, g, l.toEye, l.toLight, l.half);
+            }
+            const VF w = hn::Sub(one, aa);  // core::compositeFrontToBack
+            ar = hn::IfThenElse(paint, hn::Add(ar, hn::Mul(w, rgb.x)), ar);
+            ag = hn::IfThenElse(paint, hn::Add(ag, hn::Mul(w, rgb.y)), ag);
+            ab = hn::IfThenElse(paint, hn::Add(ab, hn::Mul(w, rgb.z)), ab);
+            aa = hn::IfThenElse(paint, hn::Add(aa, hn::Mul(w, alpha)), aa);
+            done = hn::Or(done, hn::And(paint, hn::Ge(aa, term)));
+          }
+        }
+      } else if (kKind == kMip) {
+        CellRows r;
+        readCell<L, false>(in, c, r);
+        maxV = hn::IfThenElse(act, hn::Max(maxV, r.value), maxV);
+      } else {
+        CellRows r;
+        readCell<L, false>(in, c, r);
+        const VF v = r.value;
+        const auto consecutive = toF(hn::Eq(prevK, hn::Sub(kv, hn::Set(di, 1))));
+        const MF flips = hn::Xor(hn::Lt(prevV, iso), hn::Lt(v, iso));
+        const MF cross = hn::And(act, hn::And(consecutive, flips));
+        if (!hn::AllFalse(df, cross)) {
+          crossTa = hn::IfThenElse(cross, hn::Sub(t, l.dt), crossTa);
+          crossVa = hn::IfThenElse(cross, prevV, crossVa);
+          crossTb = hn::IfThenElse(cross, t, crossTb);
+          crossed = hn::Or(crossed, cross);
+          done = hn::Or(done, cross);
+        }
+        const MF keep = hn::AndNot(cross, act);
+        prevK = hn::IfThenElse(toI(keep), kv, prevK);
+        prevV = hn::IfThenElse(keep, v, prevV);
+      }
+      ++k;
+    }
+    nextK = hn::IfThenElse(toI(valid), hn::Max(kb, hn::Add(ke, hn::Set(di, 1))), nextK);
+  }
+  if (kKind == kMip) {  // core::finishRay: the TF at the maximum, when any sample was taken
+    const MF any = sampled;
+    const TableAt at = tableAt(in, maxV);
+    ar = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 0), at.f));
+    ag = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 1), at.f));
+    ab = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 2), at.f));
+    aa = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 3), at.f));
+  }
+  const core::Vec4 bg = in.background;  // core::overBackground
+  const VF w = hn::Sub(one, aa);
+  hn::StoreInterleaved4(hn::Add(ar, hn::Mul(w, hn::Set(df, bg.x))),
+                        hn::Add(ag, hn::Mul(w, hn::Set(df, bg.y))),
+                        hn::Add(ab, hn::Mul(w, hn::Set(df, bg.z))),
+                        hn::Add(aa, hn::Mul(w, hn::Set(df, bg.w))), df, out.rgba);
+  out.samples = samples;
+  out.skipped = skipped;
+  hn::Store(hn::IfThenElseZero(toI(crossed), hn::Set(di, 1)), di, out.crossed);
+  hn::Store(crossTa, df, out.ta);
+  hn::Store(crossVa, df, out.va);
+  hn::Store(crossTb, df, out.tb);
+}
+
+template <class L>
+void marchLayout(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,
+                 int count, PacketState& out) {
+  switch (in.march.mode) {
+    case core::Mode::Dvr:
+      if (in.march.shading.enabled) return marchKind<L, kDvrShaded>(in, rays, segs, count, out);
+      return marchKind<L, kDvrFlat>(in, rays, segs, count, out);
+    case core::Mode::Mip:
+      return marchKind<L, kMip>(in, rays, segs, count, out);
+    case core::Mode::Iso:
+      return marchKind<L, kIso>(in, rays, segs, count, out);
+  }
+}
+
+void marchPacket(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,
+                 int count, PacketState& out) {
+  switch (in.type) {
+    case 0:
+      return marchLayout<PairedRows>(in, rays, segs, count, out);
+    case 1:
+      return marchLayout<LinearRows<uint16_t>>(in, rays, segs, count, out);
+    case 2:
+      return marchLayout<LinearRows<int16_t>>(in, rays, segs, count, out);
+    default:
+      return marchLayout<LinearRows<float>>(in, rays, segs, count, out);
+  }
+}
+
+int packetLanes() {
+  return int(hn::Lanes(DF()));
+}
+
+const char* targetName() {
+  return hwy::TargetName(HWY_TARGET);
+}
+
+}  // namespace volcast::cpu::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace volcast::cpu {
+
+HWY_EXPORT(marchPacket);
+HWY_EXPORT(packetLanes);
+HWY_EXPORT(targetName);
+
+PacketKernel choosePacketKernel() {
+  PacketKernel k;
+  // The first dispatched call picks the target; the pointer taken after it is that target's.
+  k.lanes = HWY_DYNAMIC_DISPATCH(packetLanes)();
+  k.target = HWY_DYNAMIC_DISPATCH(targetName)();
+  k.march = HWY_DYNAMIC_DISPATCH(marchPacket);
+  k.setup = chooseSetupPacket();
+  return k;
+}
+
+std::vector<int64_t> packetTargets() {
+  return hwy::SupportedAndGeneratedTargets();
+}
+
+PacketKernel packetKernelFor(int64_t target) {
+  hwy::SetSupportedTargetsForTest(target);
+  hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+  const PacketKernel k = choosePacketKernel();
+  hwy::SetSupportedTargetsForTest(0);
+  hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+  return k;
+}
+
+}  // namespace volcast::cpu
+#endif
