@@ -5,6 +5,11 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into libvolcast.so (package/) and the Python module (python/):
+# position-independent code everywhere. GCC would then keep every exported function
+# interposable (no inlining within a file); nothing here relies on interposition.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-semantic-interposition>)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -27,6 +32,10 @@ foreach(part web python)
   endif()
 endforeach()
 add_subdirectory(apps/volcast)
+# libvolcast.so, install rules, the exported CMake package and the pkg-config file.
+if(VOLCAST_INSTALL)
+  add_subdirectory(package)
+endif()
 if(VOLCAST_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

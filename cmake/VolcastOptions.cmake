@@ -7,3 +7,7 @@ option(VOLCAST_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VOLCAST_BUILD_BENCH "Build the benchmark programs" ON)
 # Where a machine has GoogleTest only as source (the GPU machine, or Debian's /usr/src/googletest).
 set(VOLCAST_GTEST_SOURCE_DIR "" CACHE PATH "Build GoogleTest from this source tree instead of find_package")
+set(VOLCAST_PYTHON "AUTO" CACHE STRING
+    "Build the Python module: AUTO (when Python 3, pybind11 and NumPy are found), ON, OFF")
+set_property(CACHE VOLCAST_PYTHON PROPERTY STRINGS AUTO ON OFF)
+option(VOLCAST_INSTALL "Build libvolcast.so with install rules and the exported CMake package" ON)

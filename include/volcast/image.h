@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace volcast {
@@ -31,5 +32,8 @@ class Image {
 // sRGB encoding of a linear value in [0,1] (8-bit PNG output is sRGB-encoded).
 float linearToSrgb(float v) noexcept;
 float srgbToLinear(float v) noexcept;
+
+// What an 8-bit PNG stores: RGBA bytes, row 0 at the top, straight alpha, sRGB-encoded colour.
+std::vector<uint8_t> toSrgba8(const Image& image);
 
 }  // namespace volcast

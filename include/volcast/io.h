@@ -72,6 +72,9 @@ void writeNrrd(const std::string& path, const Volume& volume,
 
 // 8-bit sRGB or 16-bit linear PNG, RGBA.
 void writePng(const std::string& path, const Image& image, int bitDepth = 8);
+// The same PNG file in memory (`what` names the image in messages).
+std::vector<unsigned char> encodePng(const Image& image, int bitDepth = 8,
+                                     const std::string& what = "image");
 // Reads an 8-bit RGBA/RGB PNG back into linear float (golden tests).
 Image readPng(const std::string& path);
 

@@ -12,6 +12,8 @@
 namespace volcast {
 
 enum class VoxelType { U8, U16, I16, F32 };
+// Where the voxels are: host memory, or CUDA device memory (only the CUDA backend reads those).
+enum class VoxelMemory { Host, CudaDevice };
 
 std::size_t voxelSize(VoxelType t) noexcept;
 std::string_view toString(VoxelType t) noexcept;
@@ -40,12 +42,18 @@ class Volume {
                          std::optional<uint64_t> maxBytes = std::nullopt);
   // Views voxels owned elsewhere (e.g. a memory-mapped file); owner keeps them alive.
   static Volume wrap(Dims dims, VoxelType type, std::shared_ptr<void> owner, std::byte* data);
+  // Views voxels in CUDA device memory (e.g. a CuPy array's), x fastest and contiguous. Only the
+  // CUDA backend renders them, copying device to device; the host never reads them, so the
+  // caller gives their value range.
+  static Volume wrapDevice(Dims dims, VoxelType type, std::shared_ptr<void> owner,
+                           std::byte* deviceData, ValueRange range);
 
   Dims dims() const noexcept { return dims_; }
   VoxelType type() const noexcept { return type_; }
   uint64_t voxelCount() const noexcept { return uint64_t(dims_.count()); }
   uint64_t byteSize() const noexcept { return voxelCount() * voxelSize(type_); }
   bool empty() const noexcept { return data_ == nullptr; }
+  VoxelMemory memory() const noexcept { return memory_; }
 
   const std::byte* data() const noexcept { return data_; }
   std::byte* mutableData() noexcept {
@@ -84,6 +92,7 @@ class Volume {
   VoxelType type_ = VoxelType::U8;
   std::shared_ptr<void> owner_;
   std::byte* data_ = nullptr;
+  VoxelMemory memory_ = VoxelMemory::Host;
   mutable std::optional<ValueRange> range_;
 };
 

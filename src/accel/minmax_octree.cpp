@@ -106,6 +106,11 @@ void buildParentLevel(const NodeRange* child, core::Int3 cd, NodeRange* parent, 
 MinMaxOctree MinMaxOctree::build(const Volume& volume, int leafSize, int threads) {
   const auto start = std::chrono::steady_clock::now();
   if (volume.empty()) throw Error(ErrorKind::Usage, "min-max octree: the volume is empty");
+  if (volume.memory() != VoxelMemory::Host) {  // every skipping mode and the bricked path
+    throw Error(ErrorKind::Usage, volume.source +
+                                      ": voxels in device memory: empty-space skipping and "
+                                      "out-of-core rendering need host voxels (use ess none)");
+  }
   if (leafSize < 1 || leafSize > 256) {
     throw Error(ErrorKind::Usage,
                 "min-max octree: leaf size: expected 1..256, found " + std::to_string(leafSize));

@@ -34,6 +34,11 @@ class CpuRenderer final : public Renderer {
  public:
   // The octree depends on the voxels only: built once here, reused for every frame and TF.
   void setVolume(std::shared_ptr<const Volume> volume) override {
+    if (volume && volume->memory() != VoxelMemory::Host) {
+      throw Error(ErrorKind::Usage, volume->source +
+                                        ": voxels in device memory: the CPU backend renders "
+                                        "host voxels (use the CUDA backend, or copy to the host)");
+    }
     volume_ = std::move(volume);
     octree_ = accel::MinMaxOctree();
     ranges_.invalidate();

@@ -282,7 +282,7 @@ void FrameRenderer::setVolume(const VolumeUpload& v) {
                                  size_t(v.dims.x), size_t(v.dims.y));
   p.dstArray = a;
   p.extent = extent;
-  p.kind = cudaMemcpyHostToDevice;
+  p.kind = cudaMemcpyDefault;  // host voxels, or a device array's (copied device to device)
   VOLCAST_CUDA_CHECK(cudaMemcpy3D(&p));
 
   cudaResourceDesc res{};

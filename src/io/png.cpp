@@ -26,51 +26,56 @@ using FilePtr = std::unique_ptr<FILE, FileCloser>;
 }
 }  // namespace
 
-void writePng(const std::string& path, const Image& image, int bitDepth) {
+namespace {
+// The rows as the PNG stores them: 8-bit sRGB (toSrgba8) or 16-bit linear, big-endian.
+std::vector<unsigned char> pngRows(const Image& image, int bitDepth) {
+  if (bitDepth == 8) return toSrgba8(image);
+  std::vector<unsigned char> rows(image.floatCount() * 2);
+  const float* p = image.data();
+  for (size_t i = 0; i < image.floatCount(); i += 4) {
+    const float a = p[i + 3];
+    for (int c = 0; c < 4; ++c) {
+      float v = p[i + c];
+      if (c < 3) v = a > 0.0f ? v / a : 0.0f;  // premultiplied in memory, straight in the PNG
+      const auto q = (unsigned)std::lround(std::fmin(std::fmax(v, 0.0f), 1.0f) * 65535.0f);
+      rows[(i + c) * 2] = (unsigned char)(q >> 8);
+      rows[(i + c) * 2 + 1] = (unsigned char)(q & 0xff);
+    }
+  }
+  return rows;
+}
+
+void appendBytes(png_structp png, png_bytep data, png_size_t length) {
+  auto* out = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + length);
+}
+void noFlush(png_structp) {}
+}  // namespace
+
+std::vector<unsigned char> encodePng(const Image& image, int bitDepth, const std::string& what) {
   if (bitDepth != 8 && bitDepth != 16) {
     throw Error(ErrorKind::Usage,
                 "PNG bit depth: expected 8 or 16, found " + std::to_string(bitDepth));
   }
   if (image.width() < 1 || image.height() < 1) {
-    throw Error(ErrorKind::Usage, path + ": cannot write an empty image");
+    throw Error(ErrorKind::Usage, what + ": cannot write an empty image");
   }
-  FilePtr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw Error(ErrorKind::Runtime, path + ": cannot open for writing");
   std::string err;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, pngError, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_write_struct(&png, &info);
-    throw Error(ErrorKind::Runtime, path + ": libpng could not start");
+    throw Error(ErrorKind::Runtime, what + ": libpng could not start");
   }
   const int w = image.width(), h = image.height();
   const size_t rowBytes = size_t(w) * 4 * (bitDepth / 8);
-  std::vector<unsigned char> rows(rowBytes * h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const auto px = image.at(x, y);
-      for (int c = 0; c < 4; ++c) {
-        float v = px[c];
-        const float a = px[3];
-        // Colour is premultiplied in memory; PNG stores straight alpha.
-        if (c < 3) v = a > 0.0f ? v / a : 0.0f;
-        if (bitDepth == 8) {
-          if (c < 3) v = linearToSrgb(v);
-          rows[y * rowBytes + x * 4 + c] =
-              (unsigned char)std::lround(std::fmin(std::fmax(v, 0.0f), 1.0f) * 255.0f);
-        } else {
-          const auto q = (unsigned)std::lround(std::fmin(std::fmax(v, 0.0f), 1.0f) * 65535.0f);
-          rows[y * rowBytes + x * 8 + c * 2] = (unsigned char)(q >> 8);  // PNG is big-endian
-          rows[y * rowBytes + x * 8 + c * 2 + 1] = (unsigned char)(q & 0xff);
-        }
-      }
-    }
-  }
+  std::vector<unsigned char> rows = pngRows(image, bitDepth);
+  std::vector<unsigned char> out;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw Error(ErrorKind::Runtime, path + ": PNG write failed: " + err);
+    throw Error(ErrorKind::Runtime, what + ": PNG write failed: " + err);
   }
-  png_init_io(png, f.get());
+  png_set_write_fn(png, &out, appendBytes, noFlush);
   png_set_IHDR(png, info, png_uint_32(w), png_uint_32(h), bitDepth, PNG_COLOR_TYPE_RGBA,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   if (bitDepth == 8)
@@ -82,7 +87,15 @@ void writePng(const std::string& path, const Image& image, int bitDepth) {
     png_write_row(png, &rows[y * rowBytes]);
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(f.get()) != 0) throw Error(ErrorKind::Runtime, path + ": write failed");
+  return out;
+}
+
+void writePng(const std::string& path, const Image& image, int bitDepth) {
+  const std::vector<unsigned char> bytes = encodePng(image, bitDepth, path);
+  FilePtr f(std::fopen(path.c_str(), "wb"));
+  if (!f) throw Error(ErrorKind::Runtime, path + ": cannot open for writing");
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f.get()) == bytes.size();
+  if (!ok || std::fflush(f.get()) != 0) throw Error(ErrorKind::Runtime, path + ": write failed");
 }
 
 Image readPng(const std::string& path) {

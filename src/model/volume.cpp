@@ -107,6 +107,14 @@ Volume Volume::wrap(Dims dims, VoxelType type, std::shared_ptr<void> owner, std:
   return v;
 }
 
+Volume Volume::wrapDevice(Dims dims, VoxelType type, std::shared_ptr<void> owner,
+                          std::byte* deviceData, ValueRange range) {
+  Volume v = wrap(dims, type, std::move(owner), deviceData);
+  v.memory_ = VoxelMemory::CudaDevice;
+  v.range_ = range;
+  return v;
+}
+
 namespace {
 template <class T, class F>
 void forEach(const Volume& v, F&& f) {
@@ -144,6 +152,7 @@ double Volume::valueAt(int64_t x, int64_t y, int64_t z) const noexcept {
 
 ValueRange Volume::valueRange() const {
   if (range_) return *range_;
+  if (memory_ != VoxelMemory::Host) return ValueRange{};  // device voxels: given at wrapDevice
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   dispatch(type_, [&](auto tag) {
     using T = decltype(tag);
@@ -163,7 +172,7 @@ ValueRange Volume::valueRange() const {
 }
 
 uint64_t Volume::replaceNonFinite() {
-  if (type_ != VoxelType::F32 || empty()) return 0;
+  if (type_ != VoxelType::F32 || empty() || memory_ != VoxelMemory::Host) return 0;
   const ValueRange r = valueRange();
   float* p = mutableAs<float>();
   uint64_t replaced = 0;

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The C++ package as a user links it: `cmake --install` of the CI build into a temporary prefix,
+# then examples/cpp built out of tree against it twice, through find_package(volcast) and
+# through pkg-config, and each program renders a volume file to a PNG.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+build="${VOLCAST_PACKAGE_BUILD:-build/ci}"
+if [ ! -f "$build/CMakeCache.txt" ]; then cmake --preset ci -G Ninja >/dev/null; fi
+cmake --build "$build" -j"$(nproc)" --target volcast_shared volcast_cli
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+prefix="$work/prefix"
+cmake --install "$build" --prefix "$prefix" >/dev/null
+echo "package: installed into a temporary prefix: $(cd "$prefix" && find . -type f | wc -l) files"
+
+"$prefix/bin/volcast" convert --demo-size 48 "$work/phantom.nrrd" >/dev/null
+cmake -S examples/cpp -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build "$work/consumer" >/dev/null
+"$work/consumer/render_file" "$work/phantom.nrrd" "$work/cmake.png"
+echo "package: find_package(volcast) consumer rendered $(stat -c %s "$work/cmake.png") bytes"
+
+libdir="$(dirname "$(find "$prefix" -name volcast.pc)")"
+# shellcheck disable=SC2046  # pkg-config's flags are words
+g++ -std=c++20 -O2 examples/cpp/render_file.cpp -o "$work/render_pc" \
+  $(PKG_CONFIG_PATH="$libdir" pkg-config --cflags --libs volcast)
+"$work/render_pc" "$work/phantom.nrrd" "$work/pc.png"
+cmp "$work/cmake.png" "$work/pc.png"
+echo "package: pkg-config consumer rendered the same image"
+if "$work/render_pc" "$work/missing.nrrd" "$work/x.png" 2>"$work/err.txt"; then
+  echo "package: a missing file did not fail" >&2
+  exit 1
+fi
+grep -q "missing.nrrd" "$work/err.txt"  # volcast::Error caught across the library boundary
+echo "package: errors reach the consumer as volcast::Error"

@@ -1,0 +1,84 @@
+#include "render_request.h"
+
+#include <pybind11/stl.h>
+
+#include "volcast/error.h"
+
+namespace volcast::python {
+
+namespace {
+
+[[noreturn]] void badArgument(const std::string& name, const std::string& expected,
+                              const std::string& found) {
+  throw Error(ErrorKind::Usage, name + ": expected " + expected + ", found '" + found + "'");
+}
+
+std::array<int, 2> sizeOf(const py::object& size) {
+  if (size.is_none()) return {512, 512};
+  if (py::isinstance<py::int_>(size)) return {size.cast<int>(), size.cast<int>()};
+  const auto wh = size.cast<std::array<int, 2>>();
+  return {wh[0], wh[1]};
+}
+
+TransferFunction tfOf(const py::object& tf) {
+  if (tf.is_none()) return TransferFunction::preset("ct-soft-bone");
+  if (py::isinstance<py::str>(tf)) return TransferFunction::fromSpec(tf.cast<std::string>());
+  return tf.cast<TransferFunction>();
+}
+
+EssMode essOf(const std::optional<std::string>& ess, const PyVolume& v) {
+  if (!ess) return v.volume->memory() == VoxelMemory::Host ? EssMode::Conservative : EssMode::None;
+  const auto e = parseEssMode(*ess);
+  if (!e) badArgument("ess", "none|corners|conservative", *ess);
+  return *e;
+}
+
+RenderOptions optionsOf(const PyVolume& v, const RenderArgs& a) {
+  RenderOptions o;
+  const auto wh = sizeOf(a.size);
+  o.width = wh[0];
+  o.height = wh[1];
+  o.stepVoxels = a.step;
+  o.terminationAlpha = a.termination;
+  o.threads = a.threads;
+  o.jitter = a.jitter;
+  o.shading = a.shading;
+  o.regionSize = a.k;
+  const auto mode = parseRenderMode(a.mode);
+  if (!mode) badArgument("mode", "dvr|mip|iso", a.mode);
+  o.mode = *mode;
+  o.ess = essOf(a.ess, v);
+  if (a.background) {
+    const std::vector<float>& b = *a.background;
+    if (b.size() != 3 && b.size() != 4)
+      badArgument("background", "(r, g, b) or (r, g, b, a)", std::to_string(b.size()) + " values");
+    o.background = {b[0], b[1], b[2], b.size() > 3 ? b[3] : 1.0f};
+  }
+  if (a.light) o.lightDirection = *a.light;
+  return o;
+}
+
+}  // namespace
+
+RenderRequest makeRequest(const PyVolume& v, const RenderArgs& a) {
+  RenderRequest r;
+  r.options = optionsOf(v, a);
+  if (a.dtype != "float32" && a.dtype != "uint8") badArgument("dtype", "float32|uint8", a.dtype);
+  r.asUint8 = a.dtype == "uint8";
+  r.tf = tfOf(a.tf);
+  if (a.window) {
+    if (!(a.window->second > a.window->first))
+      throw Error(ErrorKind::Usage, "window: expected lo,hi with hi > lo");
+    r.tf.window = a.window;
+  }
+  if (r.options.mode == RenderMode::Iso) {  // as the CLI: the middle of the window by default
+    const auto [lo, hi] = r.tf.resolveWindow(*v.volume);
+    r.options.isoValue = a.iso ? *a.iso : 0.5f * (lo + hi);
+  }
+  r.options.validate();
+  r.camera = a.camera.is_none() ? Camera::orbit(*v.volume, 30.0f, 20.0f)
+                                : a.camera.cast<Camera>();
+  return r;
+}
+
+}  // namespace volcast::python

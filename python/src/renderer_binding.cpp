@@ -1,0 +1,157 @@
+// volcast.Renderer: one library Renderer per object; render() releases the GIL, so renderers on
+// several threads work at once (one object renders one frame at a time: its lock).
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <mutex>
+
+#include "bindings.h"
+#include "py_image.h"
+#include "py_volume.h"
+#include "render_request.h"
+#include "volcast/error.h"
+#include "volcast/gpu_memory.h"
+#include "volcast/renderer.h"
+
+namespace volcast::python {
+
+namespace {
+
+Backend backendOf(const std::string& s) {
+  if (s == "cpu") return Backend::Cpu;
+  if (s == "cuda") return Backend::Cuda;
+  if (s == "auto") return Backend::Auto;
+  throw Error(ErrorKind::Usage, "backend: expected cpu|cuda|auto, found '" + s + "'");
+}
+
+py::dict statsDict(const RenderStats& s) {
+  py::dict d;
+  d["total_ms"] = s.totalMs;
+  d["stage1_ms"] = s.stage1Ms;
+  d["stage2_ms"] = s.stage2Ms;
+  d["samples"] = s.samples;
+  d["rays"] = s.rays;
+  d["skipped_fraction"] = s.skippedFraction;
+  d["backend"] = s.backend;
+  d["device"] = s.device;
+  d["threads"] = s.threads;
+  if (!s.streaming.schedule.empty()) {
+    const StreamingStats& p = s.streaming;
+    py::dict st;
+    st["schedule"] = p.schedule;
+    st["ess_on"] = p.essOn;
+    st["units"] = p.units;
+    st["stage1_wall_ms"] = p.stage1WallMs;
+    st["stage2_ms"] = p.stage2Ms;
+    st["copy_ms"] = p.copyMs;
+    st["download_ms"] = p.downloadMs;
+    st["overlap_fraction"] = p.overlapFraction;
+    d["streaming"] = st;
+  }
+  return d;
+}
+
+class PyRenderer {
+ public:
+  PyRenderer(const std::string& backend, const std::optional<std::string>& gpuMemoryBudget) {
+    GpuMemoryOptions memory;  // as the CLI: a CUDA renderer that goes out of core when needed
+    memory.budgetBytes = parseGpuMemoryBudget(gpuMemoryBudget.value_or("auto"), "gpu_memory_budget");
+    renderer_ = Renderer::create(backendOf(backend), memory);
+  }
+
+  PyImage render(const PyVolume& volume, const RenderArgs& args) {
+    const RenderRequest req = makeRequest(volume, args);
+    const std::shared_ptr<const Volume> vol = volume.volume;
+    const uint64_t version = volume.version;
+    PyImage out;
+    RenderStats stats;
+    {
+      py::gil_scoped_release nogil;  // before the lock: a waiting thread never holds the GIL
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (vol != current_ || version != currentVersion_) {
+        current_.reset();  // a failed setVolume leaves none set, not a stale one
+        renderer_->setVolume(vol);
+        current_ = vol;
+        currentVersion_ = version;
+      }
+      out.linear = renderer_->render(req.camera, req.tf, req.options, &stats);
+      if (req.asUint8) out.srgb8 = toSrgba8(out.linear);
+    }
+    out.asUint8 = req.asUint8;
+    out.stats = statsDict(stats);
+    return out;
+  }
+
+  std::string backend() const { return renderer_->backendName(); }
+  std::string device() const { return renderer_->deviceName(); }
+
+ private:
+  std::unique_ptr<Renderer> renderer_;
+  std::mutex mutex_;
+  std::shared_ptr<const Volume> current_;
+  uint64_t currentVersion_ = 0;
+};
+
+PyImage renderWith(PyRenderer& r, const PyVolume& volume, py::object tf, py::object camera,
+                   py::object size, const std::string& mode, float step,
+                   std::optional<std::string> ess, std::optional<float> iso,
+                   std::optional<std::pair<float, float>> window, float termination, bool shading,
+                   std::optional<std::array<float, 3>> light,
+                   std::optional<std::vector<float>> background, bool jitter, int threads, int k,
+                   const std::string& dtype) {
+  RenderArgs a;
+  a.tf = std::move(tf);
+  a.camera = std::move(camera);
+  a.size = std::move(size);
+  a.mode = mode;
+  a.step = step;
+  a.ess = std::move(ess);
+  a.iso = iso;
+  a.window = window;
+  a.termination = termination;
+  a.shading = shading;
+  a.light = light;
+  a.background = background;
+  a.jitter = jitter;
+  a.threads = threads;
+  a.k = k;
+  a.dtype = dtype;
+  return r.render(volume, a);
+}
+
+}  // namespace
+
+void bindRenderer(py::module_& m) {
+  py::class_<PyRenderer>(m, "Renderer", R"doc(
+Renderer(backend="auto", gpu_memory_budget=None): "cpu", "cuda", or "auto" (CUDA when a device is
+present). gpu_memory_budget: bytes for the volume on the GPU ("8G", "512M"; None: automatic);
+larger volumes are rendered from bricks. One renderer renders one frame at a time; use one per
+thread to render in parallel (render() releases the GIL).
+)doc")
+      .def(py::init<const std::string&, const std::optional<std::string>&>(),
+           py::arg("backend") = "auto", py::arg("gpu_memory_budget") = py::none())
+      .def("render", &renderWith, py::arg("volume"), py::kw_only(), py::arg("tf") = py::none(),
+           py::arg("camera") = py::none(), py::arg("size") = py::none(), py::arg("mode") = "dvr",
+           py::arg("step") = 0.5f, py::arg("ess") = py::none(), py::arg("iso") = py::none(),
+           py::arg("window") = py::none(), py::arg("termination") = 0.99f,
+           py::arg("shading") = true, py::arg("light") = py::none(),
+           py::arg("background") = py::none(), py::arg("jitter") = false,
+           py::arg("threads") = 0, py::arg("k") = 4, py::arg("dtype") = "float32", R"doc(
+Renders one frame; the defaults are the CLI's (`volcast render`), so equal arguments give the
+CLI's image bit for bit on the CPU.
+
+tf: a TransferFunction, a preset name or a JSON path (default "ct-soft-bone"); camera: a Camera
+(default Camera.orbit(volume, 30, 20)); size: N or (width, height) (512); mode: "dvr", "mip" or
+"iso"; step: sample distance in voxels (0.5); ess: "conservative" (default for host volumes: the
+image of "none", with empty space skipped), "corners" or "none" (default for device arrays);
+iso: the isosurface value in stored units (default: mid-window); window: (lo, hi) overrides the
+TF's; termination: early ray termination alpha (0.99); shading; light: a world direction (None:
+headlight); background: (r, g, b[, a]); jitter; threads: CPU threads (0 = all); k: region size
+for skipping; dtype: "float32" (linear premultiplied) or "uint8" (sRGB, straight alpha).
+Returns an Image (image.array, image.stats).
+)doc")
+      .def_property_readonly("backend", &PyRenderer::backend, "\"cpu\" or \"cuda\".")
+      .def_property_readonly("device", &PyRenderer::device, "CPU model or GPU name.");
+}
+
+}  // namespace volcast::python
