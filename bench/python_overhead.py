@@ -5,10 +5,12 @@ usage: PYTHONPATH=build/release/python /usr/bin/python3 bench/python_overhead.py
        [--frames N] [--backend cpu|cuda|auto]
 
 Each frame is timed twice by the same call: the Python wall time around renderer.render(...)
-(argument conversion, GIL release, the renderer's lock, the numpy image, the stats dict) and the
-C++ wall time of Renderer::render inside it (image.stats["total_ms"]). Overhead = median(Python)
-/ median(C++) - 1, per scene; the issue's bound is 2 %. Frames alternate between two cameras so
-no frame reuses the last one's work lists.
+(argument conversion, GIL release, the renderer's lock, the image object, the stats dict) and the
+C++ wall time of Renderer::render inside it (image.stats["total_ms"]), plus, for dtype="uint8",
+the C++ conversion a C++ caller would make too (volcast::toSrgba8, stats["convert_ms"]).
+Overhead = median(Python) / median(C++) - 1, per scene; the issue's bound is 2 %. The previous
+frame is freed before the clock starts (a C++ caller frees its images outside render() too).
+Frames alternate between two cameras so no frame reuses the last one's work lists.
 """
 
 import argparse
@@ -35,6 +37,8 @@ SCENES = {
     "blobs-128-dvr-conservative": (128, {"tf": "cool-warm"}),
     "blobs-128-mip-none": (128, {"tf": "grayscale", "mode": "mip", "ess": "none"}),
     "blobs-64-dvr-uint8": (64, {"tf": "cool-warm", "dtype": "uint8"}),
+    # A frame of a few ms (as a GPU's): the fixed cost of the call shows most here.
+    "blobs-8-dvr-fast": (8, {"tf": "cool-warm"}),
 }
 
 
@@ -42,11 +46,13 @@ def measure(renderer, volume, kwargs, frames):
     cams = [volcast.Camera.orbit(volume, 30, 20), volcast.Camera.orbit(volume, 31, 20)]
     renderer.render(volume, camera=cams[1], size=512, **kwargs)  # warm-up: octree, caches
     py_ms, cpp_ms = [], []
+    img = None
     for i in range(frames):
+        del img
         t0 = time.perf_counter()
         img = renderer.render(volume, camera=cams[i % 2], size=512, **kwargs)
         py_ms.append((time.perf_counter() - t0) * 1e3)
-        cpp_ms.append(img.stats["total_ms"])
+        cpp_ms.append(img.stats["total_ms"] + img.stats.get("convert_ms", 0.0))
     py, cpp = statistics.median(py_ms), statistics.median(cpp_ms)
     diffs = [p - c for p, c in zip(py_ms, cpp_ms)]
     return {

@@ -39,6 +39,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/volcastConfig.cmake
 set(_pc_prefix "${CMAKE_INSTALL_PREFIX}")
 if(NOT IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
   file(RELATIVE_PATH _pc_up "/root/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/root")
+  string(REGEX REPLACE "/$" "" _pc_up "${_pc_up}")
   set(_pc_prefix "\${pcfiledir}/${_pc_up}")
 endif()
 configure_file(volcast.pc.in ${CMAKE_CURRENT_BINARY_DIR}/volcast.pc @ONLY)

@@ -64,7 +64,12 @@ add_custom_target(volcast_python_files ALL DEPENDS ${_py_copied})
 add_dependencies(volcast_python volcast_python_files)
 
 # pytest as one ctest entry (label python): the module from the build tree, the CLI beside it.
-if(VOLCAST_BUILD_TESTS)
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _no_pytest
+                OUTPUT_QUIET ERROR_QUIET)
+if(VOLCAST_BUILD_TESTS AND _no_pytest)
+  message(STATUS "volcast: Python tests OFF (no pytest for ${Python3_EXECUTABLE}; Debian: "
+                 "python3-pytest)")
+elseif(VOLCAST_BUILD_TESTS)
   add_test(NAME python_pytest
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_pytest PROPERTIES LABELS python TIMEOUT 900 ENVIRONMENT

@@ -13,17 +13,24 @@ prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" >/dev/null
 echo "package: installed into a temporary prefix: $(cd "$prefix" && find . -type f | wc -l) files"
 
-"$prefix/bin/volcast" convert --demo-size 48 "$work/phantom.nrrd" >/dev/null
+# A small volume file (a raw file whose name gives dims and type), converted to NRRD by the
+# installed CLI.
+/usr/bin/python3 -c '
+import sys, numpy as np
+z, y, x = np.mgrid[-1:1:40j, -1:1:40j, -1:1:40j]
+np.exp(-4 * (x * x + y * y + z * z)).__mul__(255).astype(np.uint8).tofile(sys.argv[1])
+' "$work/ball_40x40x40_uint8.raw"
+"$prefix/bin/volcast" convert "$work/ball_40x40x40_uint8.raw" "$work/ball.nrrd" >/dev/null
 cmake -S examples/cpp -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 cmake --build "$work/consumer" >/dev/null
-"$work/consumer/render_file" "$work/phantom.nrrd" "$work/cmake.png"
+"$work/consumer/render_file" "$work/ball.nrrd" "$work/cmake.png"
 echo "package: find_package(volcast) consumer rendered $(stat -c %s "$work/cmake.png") bytes"
 
 libdir="$(dirname "$(find "$prefix" -name volcast.pc)")"
 # shellcheck disable=SC2046  # pkg-config's flags are words
 g++ -std=c++20 -O2 examples/cpp/render_file.cpp -o "$work/render_pc" \
   $(PKG_CONFIG_PATH="$libdir" pkg-config --cflags --libs volcast)
-"$work/render_pc" "$work/phantom.nrrd" "$work/pc.png"
+"$work/render_pc" "$work/ball.nrrd" "$work/pc.png"
 cmp "$work/cmake.png" "$work/pc.png"
 echo "package: pkg-config consumer rendered the same image"
 if "$work/render_pc" "$work/missing.nrrd" "$work/x.png" 2>"$work/err.txt"; then

@@ -2,6 +2,7 @@
 // several threads work at once (one object renders one frame at a time: its lock).
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <memory>
 #include <mutex>
 
@@ -65,6 +66,7 @@ class PyRenderer {
     const uint64_t version = volume.version;
     PyImage out;
     RenderStats stats;
+    double convertMs = 0;
     {
       py::gil_scoped_release nogil;  // before the lock: a waiting thread never holds the GIL
       std::lock_guard<std::mutex> lock(mutex_);
@@ -75,10 +77,15 @@ class PyRenderer {
         currentVersion_ = version;
       }
       out.linear = renderer_->render(req.camera, req.tf, req.options, &stats);
-      if (req.asUint8) out.srgb8 = toSrgba8(out.linear);
+      if (req.asUint8) {
+        const auto t0 = std::chrono::steady_clock::now();
+        out.srgb8 = toSrgba8(out.linear);
+        convertMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      }
     }
     out.asUint8 = req.asUint8;
     out.stats = statsDict(stats);
+    if (req.asUint8) out.stats["convert_ms"] = convertMs;  // toSrgba8, after render()
     return out;
   }
 
