@@ -1,8 +1,8 @@
 // Renders a volume file to a PNG through libvolcast: the README's example of find_package(volcast).
-#include <cstdio>
 #include <volcast/error.h>
 #include <volcast/io.h>
 #include <volcast/renderer.h>
+#include <cstdio>
 
 int main(int argc, char** argv) try {
   if (argc != 3) return std::fprintf(stderr, "usage: render_file VOLUME OUT.png\n"), 1;

@@ -23,8 +23,8 @@ Projection projectionOf(bool orthographic) {
   return orthographic ? Projection::Orthographic : Projection::Perspective;
 }
 
-Camera orbit(const PyVolume& v, float azimuth, float elevation, float distance,
-             bool orthographic, float fov) {
+Camera orbit(const PyVolume& v, float azimuth, float elevation, float distance, bool orthographic,
+             float fov) {
   if (!(distance > 0.0f) || !std::isfinite(distance))
     throwBadInput("camera", "distance", "a positive number", std::to_string(distance));
   requireFov(fov);
@@ -70,7 +70,8 @@ Camera.orbit(volume, azimuth, elevation, distance=1): about the volume's centre,
           "target", [](const Camera& c) { return tuple3(c.target); },
           [](Camera& c, const Vec3& v) { c.target = v; })
       .def_property(
-          "up", [](const Camera& c) { return tuple3(c.up); }, [](Camera& c, const Vec3& v) { c.up = v; })
+          "up", [](const Camera& c) { return tuple3(c.up); },
+          [](Camera& c, const Vec3& v) { c.up = v; })
       .def_readwrite("fov", &Camera::fovYDegrees, "Vertical field of view in degrees.")
       .def_readwrite("ortho_height", &Camera::orthoHeight)
       .def_property(

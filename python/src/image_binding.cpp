@@ -16,8 +16,8 @@ py::array arrayOf(py::object self) {
     return py::array(py::dtype::of<uint8_t>(), std::vector<py::ssize_t>{h, w, 4}, {},
                      im.srgb8.data(), self);
   }
-  return py::array(py::dtype::of<float>(), std::vector<py::ssize_t>{h, w, 4}, {},
-                   im.linear.data(), self);
+  return py::array(py::dtype::of<float>(), std::vector<py::ssize_t>{h, w, 4}, {}, im.linear.data(),
+                   self);
 }
 
 py::bytes png(const PyImage& im, int bits) {
@@ -58,9 +58,10 @@ top. stats: the render's statistics. Shown as a PNG in Jupyter.
       .def_readonly("stats", &PyImage::stats, "Render statistics (times in ms, samples, ...).")
       .def_property_readonly("width", [](const PyImage& im) { return im.linear.width(); })
       .def_property_readonly("height", [](const PyImage& im) { return im.linear.height(); })
-      .def_property_readonly(
-          "shape",
-          [](const PyImage& im) { return py::make_tuple(im.linear.height(), im.linear.width(), 4); })
+      .def_property_readonly("shape",
+                             [](const PyImage& im) {
+                               return py::make_tuple(im.linear.height(), im.linear.width(), 4);
+                             })
       .def("png", &png, py::arg("bits") = 8, "PNG file bytes: 8-bit sRGB or 16-bit linear.")
       .def("_repr_png_", [](const PyImage& im) { return png(im, 8); })
       .def(

@@ -33,29 +33,35 @@ EssMode essOf(const std::optional<std::string>& ess, const PyVolume& v) {
   return *e;
 }
 
+RenderMode modeOf(const std::string& mode) {
+  const auto m = parseRenderMode(mode);
+  if (!m) badArgument("mode", "dvr|mip|iso", mode);
+  return *m;
+}
+
+std::array<float, 4> backgroundOf(const std::optional<std::vector<float>>& background) {
+  if (!background) return RenderOptions{}.background;
+  const std::vector<float>& b = *background;
+  if (b.size() != 3 && b.size() != 4)
+    badArgument("background", "(r, g, b) or (r, g, b, a)", std::to_string(b.size()) + " values");
+  return {b[0], b[1], b[2], b.size() > 3 ? b[3] : 1.0f};
+}
+
 RenderOptions optionsOf(const PyVolume& v, const RenderArgs& a) {
-  RenderOptions o;
   const auto wh = sizeOf(a.size);
-  o.width = wh[0];
-  o.height = wh[1];
-  o.stepVoxels = a.step;
-  o.terminationAlpha = a.termination;
-  o.threads = a.threads;
-  o.jitter = a.jitter;
-  o.shading = a.shading;
-  o.regionSize = a.k;
-  const auto mode = parseRenderMode(a.mode);
-  if (!mode) badArgument("mode", "dvr|mip|iso", a.mode);
-  o.mode = *mode;
-  o.ess = essOf(a.ess, v);
-  if (a.background) {
-    const std::vector<float>& b = *a.background;
-    if (b.size() != 3 && b.size() != 4)
-      badArgument("background", "(r, g, b) or (r, g, b, a)", std::to_string(b.size()) + " values");
-    o.background = {b[0], b[1], b[2], b.size() > 3 ? b[3] : 1.0f};
-  }
-  if (a.light) o.lightDirection = *a.light;
-  return o;
+  // Designated fields, in RenderOptions' order; the rest keep their defaults.
+  return RenderOptions{.width = wh[0],
+                       .height = wh[1],
+                       .stepVoxels = a.step,
+                       .terminationAlpha = a.termination,
+                       .mode = modeOf(a.mode),
+                       .shading = a.shading,
+                       .lightDirection = a.light,
+                       .background = backgroundOf(a.background),
+                       .jitter = a.jitter,
+                       .ess = essOf(a.ess, v),
+                       .regionSize = a.k,
+                       .threads = a.threads};
 }
 
 }  // namespace
@@ -76,8 +82,7 @@ RenderRequest makeRequest(const PyVolume& v, const RenderArgs& a) {
     r.options.isoValue = a.iso ? *a.iso : 0.5f * (lo + hi);
   }
   r.options.validate();
-  r.camera = a.camera.is_none() ? Camera::orbit(*v.volume, 30.0f, 20.0f)
-                                : a.camera.cast<Camera>();
+  r.camera = a.camera.is_none() ? Camera::orbit(*v.volume, 30.0f, 20.0f) : a.camera.cast<Camera>();
   return r;
 }
 

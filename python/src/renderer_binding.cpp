@@ -25,30 +25,20 @@ Backend backendOf(const std::string& s) {
   throw Error(ErrorKind::Usage, "backend: expected cpu|cuda|auto, found '" + s + "'");
 }
 
+py::dict streamingDict(const StreamingStats& p) {
+  using namespace py::literals;
+  return py::dict("schedule"_a = p.schedule, "ess_on"_a = p.essOn, "units"_a = p.units,
+                  "stage1_wall_ms"_a = p.stage1WallMs, "stage2_ms"_a = p.stage2Ms,
+                  "copy_ms"_a = p.copyMs, "download_ms"_a = p.downloadMs,
+                  "overlap_fraction"_a = p.overlapFraction);
+}
+
 py::dict statsDict(const RenderStats& s) {
-  py::dict d;
-  d["total_ms"] = s.totalMs;
-  d["stage1_ms"] = s.stage1Ms;
-  d["stage2_ms"] = s.stage2Ms;
-  d["samples"] = s.samples;
-  d["rays"] = s.rays;
-  d["skipped_fraction"] = s.skippedFraction;
-  d["backend"] = s.backend;
-  d["device"] = s.device;
-  d["threads"] = s.threads;
-  if (!s.streaming.schedule.empty()) {
-    const StreamingStats& p = s.streaming;
-    py::dict st;
-    st["schedule"] = p.schedule;
-    st["ess_on"] = p.essOn;
-    st["units"] = p.units;
-    st["stage1_wall_ms"] = p.stage1WallMs;
-    st["stage2_ms"] = p.stage2Ms;
-    st["copy_ms"] = p.copyMs;
-    st["download_ms"] = p.downloadMs;
-    st["overlap_fraction"] = p.overlapFraction;
-    d["streaming"] = st;
-  }
+  using namespace py::literals;
+  py::dict d("total_ms"_a = s.totalMs, "stage1_ms"_a = s.stage1Ms, "stage2_ms"_a = s.stage2Ms,
+             "samples"_a = s.samples, "rays"_a = s.rays, "skipped_fraction"_a = s.skippedFraction,
+             "backend"_a = s.backend, "device"_a = s.device, "threads"_a = s.threads);
+  if (!s.streaming.schedule.empty()) d["streaming"] = streamingDict(s.streaming);  // GPU
   return d;
 }
 
@@ -56,7 +46,8 @@ class PyRenderer {
  public:
   PyRenderer(const std::string& backend, const std::optional<std::string>& gpuMemoryBudget) {
     GpuMemoryOptions memory;  // as the CLI: a CUDA renderer that goes out of core when needed
-    memory.budgetBytes = parseGpuMemoryBudget(gpuMemoryBudget.value_or("auto"), "gpu_memory_budget");
+    memory.budgetBytes =
+        parseGpuMemoryBudget(gpuMemoryBudget.value_or("auto"), "gpu_memory_budget");
     renderer_ = Renderer::create(backendOf(backend), memory);
   }
 
@@ -80,7 +71,8 @@ class PyRenderer {
       if (req.asUint8) {
         const auto t0 = std::chrono::steady_clock::now();
         out.srgb8 = toSrgba8(out.linear);
-        convertMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        convertMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                        .count();
       }
     }
     out.asUint8 = req.asUint8;
@@ -106,24 +98,22 @@ PyImage renderWith(PyRenderer& r, const PyVolume& volume, py::object tf, py::obj
                    std::optional<std::array<float, 3>> light,
                    std::optional<std::vector<float>> background, bool jitter, int threads, int k,
                    const std::string& dtype) {
-  RenderArgs a;
-  a.tf = std::move(tf);
-  a.camera = std::move(camera);
-  a.size = std::move(size);
-  a.mode = mode;
-  a.step = step;
-  a.ess = std::move(ess);
-  a.iso = iso;
-  a.window = window;
-  a.termination = termination;
-  a.shading = shading;
-  a.light = light;
-  a.background = background;
-  a.jitter = jitter;
-  a.threads = threads;
-  a.k = k;
-  a.dtype = dtype;
-  return r.render(volume, a);
+  return r.render(volume, RenderArgs{.tf = std::move(tf),
+                                     .camera = std::move(camera),
+                                     .size = std::move(size),
+                                     .mode = mode,
+                                     .step = step,
+                                     .ess = std::move(ess),
+                                     .iso = iso,
+                                     .window = window,
+                                     .termination = termination,
+                                     .shading = shading,
+                                     .light = light,
+                                     .background = std::move(background),
+                                     .jitter = jitter,
+                                     .threads = threads,
+                                     .k = k,
+                                     .dtype = dtype});
 }
 
 }  // namespace
@@ -142,8 +132,8 @@ thread to render in parallel (render() releases the GIL).
            py::arg("step") = 0.5f, py::arg("ess") = py::none(), py::arg("iso") = py::none(),
            py::arg("window") = py::none(), py::arg("termination") = 0.99f,
            py::arg("shading") = true, py::arg("light") = py::none(),
-           py::arg("background") = py::none(), py::arg("jitter") = false,
-           py::arg("threads") = 0, py::arg("k") = 4, py::arg("dtype") = "float32", R"doc(
+           py::arg("background") = py::none(), py::arg("jitter") = false, py::arg("threads") = 0,
+           py::arg("k") = 4, py::arg("dtype") = "float32", R"doc(
 Renders one frame; the defaults are the CLI's (`volcast render`), so equal arguments give the
 CLI's image bit for bit on the CPU.
 

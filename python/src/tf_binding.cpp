@@ -16,13 +16,15 @@ TransferFunction fromPoints(const std::vector<Point>& points, const Window& wind
                             const std::string& name) {
   std::vector<ControlPoint> cps;
   cps.reserve(points.size());
-  for (const Point& p : points) cps.push_back({p[0], p[1], p[2], p[3], p[4]});
+  for (const Point& p : points)
+    cps.push_back({p[0], p[1], p[2], p[3], p[4]});
   return TransferFunction(std::move(cps), window, name);  // validates, ValueError on bad points
 }
 
 std::vector<Point> pointsOf(const TransferFunction& tf) {
   std::vector<Point> out;
-  for (const ControlPoint& p : tf.points()) out.push_back({p.x, p.r, p.g, p.b, p.a});
+  for (const ControlPoint& p : tf.points())
+    out.push_back({p.x, p.r, p.g, p.b, p.a});
   return out;
 }
 

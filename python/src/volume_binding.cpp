@@ -42,8 +42,7 @@ RawParams rawParams(const std::array<int64_t, 3>& dims, const py::object& dtype,
   raw.dims = {dims[0], dims[1], dims[2]};  // zero or absurd dims: the reader refuses them
   raw.type = parseDtypeArgument(dtype);
   if (spacing) setVector(raw.spacing, *spacing, "spacing", true);
-  if (endian != "little" && endian != "big")
-    throwBadInput("load", "endian", "little|big", endian);
+  if (endian != "little" && endian != "big") throwBadInput("load", "endian", "little|big", endian);
   raw.endian = endian == "big" ? Endian::Big : Endian::Little;
   raw.headerBytes = headerBytes;
   return raw;
@@ -51,8 +50,7 @@ RawParams rawParams(const std::array<int64_t, 3>& dims, const py::object& dtype,
 
 PyVolume load(const std::string& path, const std::optional<std::string>& format,
               const std::optional<std::array<int64_t, 3>>& dims, const py::object& dtype,
-              const std::optional<Vec3>& spacing, const std::string& endian,
-              uint64_t headerBytes) {
+              const std::optional<Vec3>& spacing, const std::string& endian, uint64_t headerBytes) {
   LoadOptions opt;
   opt.progress = false;
   if (format) opt.format = *format;
@@ -73,6 +71,19 @@ PyVolume load(const std::string& path, const std::optional<std::string>& format,
   }
   checkVoxels(*v.volume);
   return v;
+}
+
+// Volume::spacing and Volume::origin as properties: tuples out, checked on the way in.
+template <Vec3 Volume::*field>
+auto vectorGetter() {
+  return [](const PyVolume& v) { return tuple3((*v.volume).*field); };
+}
+template <Vec3 Volume::*field>
+auto vectorSetter(const char* name, bool positive) {
+  return [name, positive](PyVolume& v, const Vec3& value) {
+    setVector((*v.volume).*field, value, name, positive);
+    ++v.version;  // renderers set the volume again
+  };
 }
 
 py::object arrayView(py::object self) {
@@ -114,20 +125,12 @@ CLI's --spacing. Float voxels must be finite. After writing into the array, call
           "The array's shape (z, y, x).")
       .def_property_readonly(
           "dtype", [](const PyVolume& v) { return dtypeOf(v.volume->type()); }, "numpy dtype.")
-      .def_property(
-          "spacing", [](const PyVolume& v) { return tuple3(v.volume->spacing); },
-          [](PyVolume& v, const Vec3& s) {
-            setVector(v.volume->spacing, s, "spacing", true);
-            ++v.version;
-          },
-          "World units per voxel step (x, y, z).")
-      .def_property(
-          "origin", [](const PyVolume& v) { return tuple3(v.volume->origin); },
-          [](PyVolume& v, const Vec3& o) {
-            setVector(v.volume->origin, o, "origin", false);
-            ++v.version;
-          },
-          "World position (x, y, z) of voxel (0, 0, 0).")
+      .def_property("spacing", vectorGetter<&Volume::spacing>(),
+                    vectorSetter<&Volume::spacing>("spacing", true),
+                    "World units per voxel step (x, y, z).")
+      .def_property("origin", vectorGetter<&Volume::origin>(),
+                    vectorSetter<&Volume::origin>("origin", false),
+                    "World position (x, y, z) of voxel (0, 0, 0).")
       .def_property_readonly(
           "value_range",
           [](const PyVolume& v) {
@@ -138,14 +141,16 @@ CLI's --spacing. Float voxels must be finite. After writing into the array, call
       .def_property_readonly(
           "nbytes", [](const PyVolume& v) { return v.volume->byteSize(); }, "Bytes of voxels.")
       .def_property_readonly(
-          "data_ptr", [](const PyVolume& v) { return reinterpret_cast<uintptr_t>(v.volume->data()); },
+          "data_ptr",
+          [](const PyVolume& v) { return reinterpret_cast<uintptr_t>(v.volume->data()); },
           "Address of the first voxel (host, or device for a GPU array).")
       .def_property_readonly(
           "on_device", [](const PyVolume& v) { return isDeviceVolume(v); },
           "True for a volume made from a __cuda_array_interface__ array.")
       .def_property_readonly(
           "source", [](const PyVolume& v) { return v.volume->source; }, "Where it came from.")
-      .def_readonly("notes", &PyVolume::notes, "What the reader noted (conversions, reorientation).")
+      .def_readonly("notes", &PyVolume::notes,
+                    "What the reader noted (conversions, reorientation).")
       .def(
           "modified",
           [](PyVolume& v) {
@@ -167,8 +172,8 @@ CLI's --spacing. Float voxels must be finite. After writing into the array, call
 
   m.def("load", &load, py::arg("path"), py::arg("format") = py::none(),
         py::arg("dims") = py::none(), py::arg("dtype") = py::none(),
-        py::arg("spacing") = py::none(), py::arg("endian") = "little",
-        py::arg("header_bytes") = 0, R"doc(
+        py::arg("spacing") = py::none(), py::arg("endian") = "little", py::arg("header_bytes") = 0,
+        R"doc(
 Reads a volume file in any format volcast knows (formats()): NRRD, MetaImage, NIfTI, MGH, DICOM
 series (a folder), VTK, VTI, SLC, TIFF, OpenVDB, vtk.js, raw. Headerless raw files need
 dims=(x, y, z) and dtype= ("u8", "u16", "i16", "f32" or a numpy dtype), optionally spacing=,
@@ -179,7 +184,8 @@ CLI does. Raises ValueError with the reader's message for a bad file.
       "formats",
       [] {
         py::dict out;
-        for (const FormatSupport& f : volumeFormats()) out[py::str(f.name)] = f.available;
+        for (const FormatSupport& f : volumeFormats())
+          out[py::str(f.name)] = f.available;
         return out;
       },
       "The readers of this build: {format name: available}.");
