@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Sets up, builds the volcast CLI (Release; only that target and what it links, not the tests or
-# benchmarks) and renders the demo: the built-in 256^3 3D Shepp-Logan head phantom with a
+# Sets up, builds the volcast CLI (preset demo: Release, the CLI and what it links only -- no
+# tests, benchmarks, web viewer or Python module; the CUDA backend only when a GPU is present)
+# into build/demo and renders the demo: the built-in 256^3 3D Shepp-Logan head phantom with a
 # see-through skull, so the inner structures show. On a terminal the build shows its progress on
 # one updating line; the full build output goes to build/demo-build.log. Prints the PNG's path,
 # the backend, the image size and the render time. Extra arguments go to `volcast render` and
@@ -32,13 +33,17 @@ progress() {
   printf '\r\033[K'
 }
 
-echo "demo: building the volcast CLI (Release, $(nproc) jobs; log: $log)"
-if ! { cmake --preset release -G Ninja && cmake --build build/release -j"$(nproc)" --target volcast_cli; } 2>&1 | progress
+# nvcc without a GPU (a build machine) would spend most of the build on kernels the demo cannot run.
+cuda=AUTO
+if [ ! -e /dev/nvidiactl ] && ! nvidia-smi -L >/dev/null 2>&1; then cuda=OFF; fi
+echo "demo: building the volcast CLI (Release, CUDA $cuda, $(nproc) jobs; log: $log)"
+if ! { cmake --preset demo -G Ninja -DVOLCAST_CUDA="$cuda" &&
+  cmake --build build/demo -j"$(nproc)" --target volcast_cli; } 2>&1 | progress
 then
   tail -n 40 "$log" >&2
   echo "demo: the build failed (full log: $log)" >&2
   exit 3
 fi
-echo "demo: built in $((SECONDS - start)) s"
-exec ./build/release/bin/volcast render --tf phantom --jitter --camera 30,20,0.8 \
+echo "demo: built build/demo/bin/volcast in $((SECONDS - start)) s"
+exec ./build/demo/bin/volcast render --tf phantom --jitter --camera 30,20,0.8 \
   -o "${VOLCAST_DEMO_OUTPUT:-volcast-demo.png}" "$@"

@@ -11,6 +11,7 @@ build="${VOLCAST_PYTHON_BUILD:-build/ci}"
 [ -f "$build/CMakeCache.txt" ] || cmake --preset ci -G Ninja >/dev/null
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
+export PYDEVD_DISABLE_FILE_VALIDATION=1  # ipykernel's debugger: no frozen-modules warnings
 
 echo "python: pip install --no-build-isolation . (into a venv)"
 "$py" -m venv --system-site-packages "$work/venv"
@@ -26,7 +27,7 @@ case "$installed" in
 esac
 
 echo "python: executing examples/volcast_tour.ipynb"
-"$work/venv/bin/python" -m ipykernel install --prefix "$work/venv" --name volcast-venv >/dev/null
+"$work/venv/bin/python" -m ipykernel install --prefix "$work/venv" --name volcast-venv >/dev/null 2>&1
 cp examples/volcast_tour.ipynb "$work/"
 data="$(pwd)/../shared/data"
 (cd "$work" && JUPYTER_PATH="$work/venv/share/jupyter" VOLCAST_SHARED_DATA="$data" \
