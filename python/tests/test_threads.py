@@ -55,4 +55,6 @@ def test_gil_released_while_rendering():
     t.join()
     elapsed = time.perf_counter() - start
     assert elapsed > 0.05, "the render was too short to tell"
-    assert ticks > 0.3 * elapsed / 0.001 * 0.5, f"only {ticks} ticks in {elapsed:.2f} s"
+    # With the GIL held through the render this thread could tick once or twice at most; a
+    # loaded machine still gives it dozens of turns.
+    assert ticks >= 10, f"only {ticks} ticks in {elapsed:.2f} s: the GIL was held"
