@@ -134,8 +134,8 @@ Volume gaussianField(int n, double emptyBelow) {
     const double px = (x + 0.5) * h - 1, py = (y + 0.5) * h - 1, pz = (z + 0.5) * h - 1;
     double f = 0;
     for (const G& g : kGaussians) {
-      const double d2 = (px - g.cx) * (px - g.cx) + (py - g.cy) * (py - g.cy) +
-                        (pz - g.cz) * (pz - g.cz);
+      const double d2 =
+          (px - g.cx) * (px - g.cx) + (py - g.cy) * (py - g.cy) + (pz - g.cz) * (pz - g.cz);
       f += g.amp * std::exp(-d2 / (2 * g.sigma * g.sigma));
     }
     f = std::clamp(f, 0.0, 1.0);

@@ -107,7 +107,7 @@ const char* tableName(cuda::TablePath t) {
 // cuda-samples volumeRender's transfer function: 9 RGBA entries, entry i at (i + 0.5) / 9 of the
 // value range, linear between them, alpha x 0.05 per (one-voxel) sample.
 TransferFunction peerTransferFunction() {
-  const float rgba[9][4] = {{0, 0, 0, 0}, {1, 0, 0, 1},   {1, .5f, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1},
+  const float rgba[9][4] = {{0, 0, 0, 0}, {1, 0, 0, 1}, {1, .5f, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1},
                             {0, 1, 1, 1}, {0, 0, 1, 1}, {1, 0, 1, 1},   {0, 0, 0, 0}};
   std::vector<ControlPoint> pts;
   for (int i = 0; i < 9; ++i)
@@ -199,8 +199,8 @@ void record(const Result& res, double ceil, const Args& a, nlohmann::json& out) 
       "  %-7s %4d^3 %4d^2 %-8s step %.1f tf %-7s tile %2dx%-2d k%d ess %-12s: %8.3f ms (min "
       "%.3f, p90 %.3f)  %7.1f Gsamples/s  %7.1f Gfetch/s  %5.1f%% / %5.1f%% of ceiling\n",
       c.group.c_str(), c.volume, c.image, c.shaded ? "shaded" : "unshaded", c.step,
-      tableName(c.table), c.tileW, c.tileH, c.k, std::string(toString(c.ess)).c_str(),
-      res.medianMs, res.minMs, res.p90Ms, gsps, gfps, ceil > 0 ? 100 * gsps / ceil : 0.0,
+      tableName(c.table), c.tileW, c.tileH, c.k, std::string(toString(c.ess)).c_str(), res.medianMs,
+      res.minMs, res.p90Ms, gsps, gfps, ceil > 0 ? 100 * gsps / ceil : 0.0,
       ceil > 0 ? 100 * gfps / ceil : 0.0);
   std::fflush(stdout);
   out["results"].push_back({{"group", c.group},
@@ -245,8 +245,10 @@ void measurePeer(cuda::FrameRenderer& r, const Args& a, nlohmann::json& out,
   for (double emptyBelow : {0.0, 0.35}) {
     const Volume vol = testing::gaussianField(n, emptyBelow);
     const double nz = fractionNonZero(vol);
-    std::printf("\npeer workload: gaussian field %d^3 u8, values < %.2f zeroed: %.1f%% of voxels non-zero\n",
-                n, emptyBelow, 100 * nz);
+    std::printf(
+        "\npeer workload: gaussian field %d^3 u8, values < %.2f zeroed: %.1f%% of voxels "
+        "non-zero\n",
+        n, emptyBelow, 100 * nz);
     out["peer_volumes"].push_back({{"empty_below", emptyBelow}, {"non_zero_fraction", nz}});
     cuda::VolumeUpload up;
     up.data = vol.data();

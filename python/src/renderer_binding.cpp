@@ -82,8 +82,12 @@ class PyRenderer {
   }
 
   // Under the lock: a renderer may fill in its device name lazily while it renders.
-  std::string backend() { return locked([this] { return renderer_->backendName(); }); }
-  std::string device() { return locked([this] { return renderer_->deviceName(); }); }
+  std::string backend() {
+    return locked([this] { return renderer_->backendName(); });
+  }
+  std::string device() {
+    return locked([this] { return renderer_->deviceName(); });
+  }
 
  private:
   template <class F>
