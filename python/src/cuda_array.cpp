@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "volcast/cuda_interop.h"
 #include "volcast/error.h"
 #include "volcast/renderer.h"
 
@@ -61,6 +62,17 @@ ValueRange deviceRange(const py::object& array) {
   return ValueRange{lo, hi};
 }
 
+// Version 3: the producer's stream must be waited for before the voxels are read (0 is not a
+// valid value there; None or no entry: nothing to wait for).
+void waitForProducer(const py::object& array) {
+  const py::dict cai = array.attr("__cuda_array_interface__");
+  if (!cai.contains("stream") || cai["stream"].is_none()) return;
+  const auto stream = cai["stream"].cast<uintptr_t>();
+  if (stream == 0) throwBadInput(kWhat, "stream", "None, 1, 2 or a stream handle", "0");
+  py::gil_scoped_release nogil;
+  synchronizeCudaStream(stream);
+}
+
 }  // namespace
 
 bool hasCudaArrayInterface(const py::object& object) {
@@ -86,6 +98,7 @@ PyVolume volumeFromCudaArray(const py::object& object) {
   requireContiguous(cai, dims, voxelSize(type));
   const auto data = cai["data"].cast<py::tuple>();
   auto* ptr = reinterpret_cast<std::byte*>(data[0].cast<uintptr_t>());
+  waitForProducer(object);
   PyVolume out;
   out.volume = std::make_shared<Volume>(
       Volume::wrapDevice(dims, type, keepAlive(object), ptr, deviceRange(object)));
@@ -103,6 +116,7 @@ py::object deviceArrayView(const PyVolume& volume) {
 }
 
 void refreshDeviceVolume(PyVolume& v) {
+  waitForProducer(v.sourceArray);
   const Volume& old = *v.volume;
   auto fresh = std::make_shared<Volume>(
       Volume::wrapDevice(old.dims(), old.type(), keepAlive(v.sourceArray),

@@ -1,11 +1,13 @@
 #include "volcast/renderer.h"
 
 #include "api/cpu_backend.h"
+#include "volcast/cuda_interop.h"
 #include "volcast/error.h"
 
 #if VOLCAST_WITH_CUDA
 #include "api/cuda_backend.h"
 #include "api/cuda_pipeline_backend.h"
+#include "cuda/stream_sync.h"
 #endif
 
 namespace volcast {
@@ -19,6 +21,15 @@ bool cudaDeviceAvailable() noexcept {
   return cudaDeviceCount() > 0;
 #else
   return false;
+#endif
+}
+
+void synchronizeCudaStream(std::uintptr_t stream) {
+#if VOLCAST_WITH_CUDA
+  cuda::synchronizeStream(stream);
+#else
+  (void)stream;
+  throw Error(ErrorKind::Runtime, "CUDA stream: this build has no CUDA backend");
 #endif
 }
 
