@@ -110,22 +110,10 @@ PyImage renderWith(PyRenderer& r, const PyVolume& volume, py::object tf, py::obj
                    std::optional<std::array<float, 3>> light,
                    std::optional<std::vector<float>> background, bool jitter, int threads, int k,
                    const std::string& dtype) {
-  return r.render(volume, RenderArgs{.tf = std::move(tf),
-                                     .camera = std::move(camera),
-                                     .size = std::move(size),
-                                     .mode = mode,
-                                     .step = step,
-                                     .ess = std::move(ess),
-                                     .iso = iso,
-                                     .window = window,
-                                     .termination = termination,
-                                     .shading = shading,
-                                     .light = light,
-                                     .background = std::move(background),
-                                     .jitter = jitter,
-                                     .threads = threads,
-                                     .k = k,
-                                     .dtype = dtype});
+  // The parameters are RenderArgs' fields in their order (the CLI-parity tests set each one).
+  return r.render(volume, RenderArgs{std::move(tf), std::move(camera), std::move(size), mode, step,
+                                     std::move(ess), iso, window, termination, shading, light,
+                                     std::move(background), jitter, threads, k, dtype});
 }
 
 }  // namespace

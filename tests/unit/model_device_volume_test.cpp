@@ -4,6 +4,9 @@
 // here is not a device pointer at all: any host read would crash the test.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+
 #include "accel/minmax_octree.h"
 #include "volcast/error.h"
 #include "volcast/renderer.h"
@@ -27,18 +30,24 @@ TEST(DeviceVolume, TheHostNeverReadsItsVoxels) {
   EXPECT_EQ(Volume::allocate({2, 2, 2}, VoxelType::U8).memory(), VoxelMemory::Host);
 }
 
+// The kind and message of what f throws ("none" when it throws nothing).
+template <class F>
+std::pair<ErrorKind, std::string> errorOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return {e.kind(), e.what()};
+  }
+  return {ErrorKind::Runtime, "none"};
+}
+
 TEST(DeviceVolume, CpuBackendAndOctreeRefuseIt) {
   const auto v = std::make_shared<Volume>(deviceVolume());
-  auto cpu = Renderer::create(Backend::Cpu);
-  try {
-    cpu->setVolume(v);
-    FAIL() << "the CPU backend took device voxels";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Usage);
-    EXPECT_NE(std::string(e.what()).find("device array: voxels in device memory"),
-              std::string::npos);
-  }
-  EXPECT_THROW(accel::MinMaxOctree::build(*v), Error);
+  const auto [kind, message] = errorOf([&] { Renderer::create(Backend::Cpu)->setVolume(v); });
+  EXPECT_EQ(kind, ErrorKind::Usage);
+  EXPECT_NE(message.find("device array: voxels in device memory"), std::string::npos) << message;
+  EXPECT_NE(errorOf([&] { accel::MinMaxOctree::build(*v); }).second.find("ess none"),
+            std::string::npos);
 }
 
 }  // namespace
