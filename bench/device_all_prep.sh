@@ -7,11 +7,12 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${1:-build/ci}
 data=${VOLCAST_DATA:-../shared/data}
-cmake --build "$build" --target volcast_gpu_tests volcast_cli bench_cuda_render bench_cuda_ooc volcast_ws_client
+cmake --build "$build" --target volcast_gpu_tests volcast_cli bench_cuda_render bench_cuda_ooc volcast_ws_client \
+  bench_cpu_peer_bench
 R=.devtree/run
 rm -rf "$R"
 mkdir -p "$R/pack/bin" "$R/pack/lib"
-cp "$build/tests/volcast_gpu_tests" "$build"/bin/{volcast,bench_cuda_render,bench_cuda_ooc,volcast_ws_client} "$R/pack/bin/"
+cp "$build/tests/volcast_gpu_tests" "$build"/bin/{volcast,bench_cuda_render,bench_cuda_ooc,volcast_ws_client,bench_cpu_peer_bench} "$R/pack/bin/"
 g++ -O2 -std=c++20 -Wall -Wextra -Werror bench/parity/png_psnr.cpp -lpng -o "$R/pack/bin/png_psnr"
 strip "$R"/pack/bin/*
 # glibc, libstdc++ and libgcc come from the GPU machine (newer there); everything else travels.

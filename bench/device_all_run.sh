@@ -13,7 +13,7 @@
 # Prepare on the workstation with bench/device_all_prep.sh; there: bash bench/device_all_run.sh [BUDGET]
 set -u
 BUDGET=${1:-560}
-STEPS=${STEPS:-tests parity render bench ooc latency ncu}
+STEPS=${STEPS:-tests parity render bench ooc latency cpu ncu}
 OUT=${OUT:-/tmp/out}
 RES=/tmp/res
 R=$PWD/.devtree/run
@@ -110,6 +110,13 @@ step_latency() { # 5. input-to-frame latency of `volcast serve --backend cuda` (
   tail -24 "$RES/latency.log" >>"$RES/summary.log"
 }
 
+step_cpu() { # 5b. the CPU fast path on the machine's cores (issue 12: scaling over 1 thread)
+  capped 45 "$RES/cpu_scaling.log" bash -c "$B/bench_cpu_peer_bench --write-raw /tmp/g256.raw &&
+    $B/bench_cpu_peer_bench --raw /tmp/g256.raw --modes dvr,mip --steps 1.0 --threads 16,8,4,2,1 \
+      --paths fast --ess conservative --reps 7 --json $RES/cpu_scaling.json"
+  tail -14 "$RES/cpu_scaling.log" >>"$RES/summary.log"
+}
+
 step_ncu() { # 6. what limits the kernel (ncu works there with --clock-control none)
   capped 40 "$RES/ncu.txt" ncu --clock-control none --kernel-name regex:renderTilesKernel --launch-count 4 \
     --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
@@ -118,7 +125,7 @@ step_ncu() { # 6. what limits the kernel (ncu works there with --clock-control n
 }
 
 # The cap of each step (seconds): a step starts only when it fits in what is left.
-declare -A CAP=([tests]=100 [parity]=150 [render]=90 [bench]=70 [ooc]=50 [latency]=55 [ncu]=40)
+declare -A CAP=([tests]=100 [parity]=150 [render]=90 [bench]=70 [ooc]=50 [latency]=55 [cpu]=45 [ncu]=40)
 
 tar -C /tmp/vc -xJf "$R/pack.tar.xz" || { log "unpack failed"; pack; exit 1; }
 export LD_LIBRARY_PATH=/tmp/vc/lib:/usr/local/cuda/lib64

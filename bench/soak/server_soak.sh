@@ -2,8 +2,8 @@
 # The server soak of issue 18 (outside CI): one `volcast serve` under CLIENTS scripted viewers
 # (volcast_ws_client: each turns the camera one input at a time, every 25th input at rest for the
 # full-quality PNG) for SECONDS, round after round, with the server's resident memory sampled
-# every 10 s. Writes rss.tsv (time, RSS KiB), rounds.tsv (one line per client round) and
-# summary.md into OUT. Fails when a round saw an error or the server died.
+# every 10 s. Each client waits SOAK_PAUSE_MS between a frame and its next input. Writes rss.tsv
+# (time, RSS KiB), rounds.tsv (one line per client round) and summary.md into OUT. Fails when a round saw an error or the server died.
 #   bash bench/soak/server_soak.sh build/ci bench/results/DATE-soak [SECONDS=3600] [CLIENTS=8]
 set -uo pipefail
 build="${1:?usage: server_soak.sh BUILD_DIR OUT_DIR [SECONDS] [CLIENTS]}"
@@ -12,6 +12,7 @@ seconds="${3:-3600}"
 clients="${4:-8}"
 size="${SOAK_SIZE:-128x128}"
 frames="${SOAK_FRAMES:-200}"
+pause="${SOAK_PAUSE_MS:-30}"  # a moving user: ~30 inputs/s per client
 mkdir -p "$out"
 log="$out/server.log"
 
@@ -42,7 +43,7 @@ while [ $((SECONDS - t0)) -lt "$seconds" ]; do
   start=$((SECONDS - t0))
   json="$out/.round.json"
   "$build/bin/volcast_ws_client" --port "$port" --clients "$clients" --frames "$frames" \
-    --final-every 25 --size "$size" --timeout-s 120 --json "$json" >"$out/.round.log" 2>&1
+    --final-every 25 --pause-ms "$pause" --size "$size" --timeout-s 120 --json "$json" >"$out/.round.log" 2>&1
   rc=$?
   inputs=$(/usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); \
 print(r['inputToCoarseFrameMs']['count'] + r['inputToFinalFrameMs']['count'], r['failedClients'])" \

@@ -38,6 +38,7 @@ struct Args {
   std::string port = "8080";
   int clients = 1, frames = 200, finalEvery = 0, width = 64, height = 64;
   double timeoutS = 30;
+  int pauseMs = 0;  // between a frame and the next input: a user's pace (0: as fast as possible)
   std::string jsonPath;
   bool decode = true;
 };
@@ -46,7 +47,7 @@ struct Args {
   std::fprintf(stderr,
                "volcast_ws_client: %s\nusage: volcast_ws_client [--host H] [--port P] "
                "[--clients N] [--frames F] [--final-every K] [--size WxH] [--timeout-s S] "
-               "[--no-decode] [--json PATH]\n",
+               "[--pause-ms MS] [--no-decode] [--json PATH]\n",
                why.c_str());
   std::exit(1);
 }
@@ -87,6 +88,8 @@ Args parseArgs(int argc, char** argv) {
       a.height = toInt(f, s.substr(x + 1), 1, 16384);
     } else if (f == "--timeout-s") {
       a.timeoutS = toInt(f, value(), 1, 3600);
+    } else if (f == "--pause-ms") {
+      a.pauseMs = toInt(f, value(), 0, 60000);
     } else if (f == "--no-decode") {
       a.decode = false;
     } else if (f == "--json") {
@@ -244,6 +247,7 @@ void runClient(const Args& a, int index, ClientResult& r, std::string& backend, 
                 {"camera", {{"azimuth", az0}}}},
                true, r);
     for (int i = 1; i <= a.frames; ++i) {
+      if (a.pauseMs > 0) std::this_thread::sleep_for(std::chrono::milliseconds(a.pauseMs));
       const bool rest = a.finalEvery > 0 && i % a.finalEvery == 0;
       const json update = {{"type", "update"},
                            {"seq", ++seq},
