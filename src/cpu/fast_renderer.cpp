@@ -10,6 +10,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
 
 #include "volcast/error.h"
 
@@ -109,6 +112,19 @@ class TileRenderer {
   core::RaySegment whole_{0.0f, 3.0e38f};  // no lists: each ray's whole box interval
 };
 
+// One arena per concurrency for the life of the process: oneTBB 2021 keeps memory mapped for
+// every arena created and executed (uxlfoundation/oneTBB#967), so an arena per frame grew
+// `volcast serve` by ~7 KB a frame (found by the soak, bench/results/2026-12-16-soak). Arenas
+// are safe to execute from several threads at once; never destroyed (no exit-order questions).
+tbb::task_arena& arenaFor(int concurrency) {
+  static std::mutex mutex;
+  static auto* arenas = new std::map<int, std::unique_ptr<tbb::task_arena>>;
+  std::lock_guard lock(mutex);
+  std::unique_ptr<tbb::task_arena>& a = (*arenas)[concurrency];
+  if (!a) a = std::make_unique<tbb::task_arena>(concurrency);
+  return *a;
+}
+
 // Tiles by oneTBB's work stealing (each worker splits its range, idle ones steal halves; workers
 // sleep instead of spinning when idle). Measured against OpenMP's dynamic schedule on the shared
 // 2-core VM (bench/cpu/NOTES.md): the same with 1 thread, 70-76 vs 85-108 ms with 2.
@@ -116,7 +132,7 @@ template <class R>
 TileCounts forTiles(const R& r, int tiles, int threads, int& used) {
   tbb::enumerable_thread_specific<TileCounts> counts;
   // More than the machine has only oversubscribes (and makes TBB warn): cap at its concurrency.
-  tbb::task_arena arena(std::min(threads, tbb::info::default_concurrency()));
+  tbb::task_arena& arena = arenaFor(std::min(threads, tbb::info::default_concurrency()));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& b) {
       TileCounts& c = counts.local();
