@@ -5,18 +5,20 @@
 # Writes fuzz-<target>.log and summary.md here. Usage (from the repository root, after
 # `cmake -S fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ && cmake --build build/fuzz`):
 #   RUNS=1000000 MAX_SECONDS=1800 nice -n 19 bash bench/results/2026-12-16-hardening/run_fuzz.sh
+# (TARGETS="nrrd vdb" SHARD=a ... runs a subset into fuzz-summary-a.md.)
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../../.."
 out=bench/results/2026-12-16-hardening
 runs="${RUNS:-1000000}"
 seconds="${MAX_SECONDS:-1800}"
 bin="${FUZZ_BIN:-build/fuzz}"
+part="$out/summary${SHARD:+-$SHARD}.md.part"  # SHARD: run several target lists side by side
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 {
   echo "| target | executions | seconds | exec/s | corpus (start → end) | peak RSS MB | result |"
   echo "|---|---|---|---|---|---|---|"
-} >"$out/summary.md.part"
+} >"$part"
 for target in ${TARGETS:-$(cat "$bin/targets.txt")}; do
   corpus="$work/corpus-$target"
   mkdir -p "$corpus" "$work/art-$target"
@@ -48,7 +50,7 @@ for target in ${TARGETS:-$(cat "$bin/targets.txt")}; do
     done
   fi
   echo "| fuzz_$target | $n | $dt | $(( dt > 0 ? ${n/\?/0} / dt : 0 )) | $start → $end | $rss | $result |" \
-    >>"$out/summary.md.part"
+    >>"$part"
   echo "fuzz_$target: $n executions in ${dt}s, $result"
 done
-mv "$out/summary.md.part" "$out/fuzz-summary.md"
+mv "$part" "$out/fuzz-summary${SHARD:+-$SHARD}.md"
