@@ -1,13 +1,20 @@
 // Work-list segments while stage 1 builds them: closed ranges [m0, m1] of the base lattice
 // t = m * dt (integers, so merging never suffers rounding). Every operation here only grows the
 // covered set of t, so conservativeness survives snapping, merging and capping.
+//
+// Two containers hold a ray's or a region's spans while stage 1 builds them, with the same
+// interface (clear, add, finish, capTo, size, []) and the same resulting list: SpanList here (the
+// CPU threads: a growing vector, sorted once at the end) and SpanSet in span_set.h (a GPU thread:
+// a fixed array kept sorted). Either way the list is the coalesced union of what was added.
 #pragma once
 
+#include <math.h>
+
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "core/platform.h"
 #include "core/worklist.h"
 
 namespace volcast::accel {
@@ -20,12 +27,12 @@ struct LatticeSpan {
 // [t0, t1] (already padded by the caller as the mode needs) snapped outward to the base lattice,
 // after a margin of many ulps: a sample the renderer computes at t >= t0 must not be lost to the
 // rounding of t0 = m0 * dt or of its own lattice index ceil((t0 - tBase) / dt).
-inline LatticeSpan snapOutward(float t0, float t1, float dt) {
+VOLCAST_HDI LatticeSpan snapOutward(float t0, float t1, float dt) {
   const double a = t0, b = t1, inv = 1.0 / double(dt);
-  const double margin = 2e-6 * std::max(std::fabs(a), std::fabs(b)) + 1e-4 * double(dt);
+  const double margin = 2e-6 * fmax(fabs(a), fabs(b)) + 1e-4 * double(dt);
   constexpr double kLimit = 1 << 30;
-  const double m0 = std::clamp(std::floor((a - margin) * inv), -kLimit, kLimit);
-  const double m1 = std::clamp(std::ceil((b + margin) * inv), -kLimit, kLimit);
+  const double m0 = fmin(fmax(floor((a - margin) * inv), -kLimit), kLimit);
+  const double m1 = fmin(fmax(ceil((b + margin) * inv), -kLimit), kLimit);
   return LatticeSpan{int(m0), int(m1)};
 }
 
@@ -93,5 +100,34 @@ inline void capSpans(std::vector<LatticeSpan>& s, int cap, std::vector<int>& gap
   }
   s.resize(out);
 }
+
+// The CPU's container: spans appended as the traversal emits them (mostly in order, merged on
+// the way), sorted and merged once by finish() only when one came out of order.
+class SpanList {
+ public:
+  void clear() {
+    spans_.clear();
+    ordered_ = true;
+  }
+  void add(LatticeSpan v) { ordered_ = appendSpan(spans_, v) && ordered_; }
+  void finish() {
+    if (!ordered_) coalesce(spans_);
+    ordered_ = true;
+  }
+  // Merges the smallest gaps down to cap spans; true when there were more.
+  bool capTo(int cap) {
+    if (int(spans_.size()) <= cap) return false;
+    capSpans(spans_, cap, gapScratch_);
+    return true;
+  }
+  int size() const { return int(spans_.size()); }
+  LatticeSpan operator[](int i) const { return spans_[size_t(i)]; }
+  const std::vector<LatticeSpan>& spans() const { return spans_; }
+
+ private:
+  std::vector<LatticeSpan> spans_;
+  std::vector<int> gapScratch_;
+  bool ordered_ = true;
+};
 
 }  // namespace volcast::accel

@@ -169,4 +169,17 @@ MinMaxOctree MinMaxOctree::build(const Volume& volume, int leafSize, int threads
   return t;
 }
 
+OctreeView MinMaxOctree::view() const noexcept {
+  OctreeView v;
+  v.nodes = nodes_.data();
+  v.levels = levels_;
+  v.leafSize = leafSize_;
+  v.dims = dims_;
+  for (int l = 0; l < levels_; ++l) {
+    v.levelDims[l] = levelDims_[l];
+    v.levelOffset[l] = uint64_t(levelOffset_[l]);
+  }
+  return v;
+}
+
 }  // namespace volcast::accel

@@ -13,22 +13,17 @@
 #include <cstdint>
 #include <vector>
 
+#include "accel/octree_view.h"
 #include "core/aabb.h"
 #include "core/vec.h"
 #include "volcast/volume.h"
 
 namespace volcast::accel {
 
-struct NodeRange {
-  float lo;
-  float hi;
-};
-static_assert(sizeof(NodeRange) == 8);
-
 class MinMaxOctree {
  public:
   static constexpr int kDefaultLeafSize = 8;
-  static constexpr int kMaxLevels = 24;
+  static constexpr int kMaxLevels = kOctreeMaxLevels;
 
   MinMaxOctree() = default;
 
@@ -54,11 +49,11 @@ class MinMaxOctree {
   // Node side in voxels at a level (B * 2^level) and the node's index-space box.
   int nodeSide(int level) const noexcept { return leafSize_ << level; }
   core::Aabb nodeBox(int level, int x, int y, int z) const noexcept {
-    const int s = nodeSide(level);
-    return core::Aabb{core::make3(float(x * s), float(y * s), float(z * s)),
-                      core::make3(float(clampHi(x, s, dims_.x)), float(clampHi(y, s, dims_.y)),
-                                  float(clampHi(z, s, dims_.z)))};
+    return view().nodeBox(level, x, y, z);
   }
+
+  // The plain view stage 1 traverses (valid while the octree lives and is not rebuilt).
+  OctreeView view() const noexcept;
 
   // The largest finite |value| of any leaf range (sizes the rounding allowance of range tests).
   float finiteMagnitude() const noexcept { return magnitude_; }
@@ -68,11 +63,6 @@ class MinMaxOctree {
   double buildMs() const noexcept { return buildMs_; }
 
  private:
-  static int clampHi(int i, int side, int n) noexcept {
-    const int64_t hi = int64_t(i + 1) * side;
-    return hi < n - 1 ? int(hi) : n - 1;
-  }
-
   int leafSize_ = kDefaultLeafSize;
   int levels_ = 0;
   core::Int3 dims_;

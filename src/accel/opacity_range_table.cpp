@@ -71,14 +71,15 @@ OpacityRangeTable OpacityRangeTable::build(const core::Vec4* table, int size,
                 "opacity range table: table size: expected >= 2, found " + std::to_string(size));
   }
   OpacityRangeTable t;
-  t.mode_ = march.mode;
-  t.windowLo_ = march.windowLo;
-  t.windowInvWidth_ = march.windowInvWidth;
-  t.iso_ = march.isoValue;
-  t.size_ = size;
-  t.eps_ = 1e-5f * (std::isfinite(valueMagnitude) && valueMagnitude > 1.0f ? valueMagnitude : 1.0f);
+  t.rule_.mode = march.mode;
+  t.rule_.windowLo = march.windowLo;
+  t.rule_.windowInvWidth = march.windowInvWidth;
+  t.rule_.iso = march.isoValue;
+  t.rule_.size = size;
+  t.rule_.eps =
+      1e-5f * (std::isfinite(valueMagnitude) && valueMagnitude > 1.0f ? valueMagnitude : 1.0f);
   t.prefix_.resize(size_t(size) + 1);
-  t.firstVisible_ = size;
+  t.rule_.firstVisible = size;
   t.prefix_[0] = 0;
   int runs = 0, runBegin = -1, runEnd = -1;
   bool previous = false;
@@ -90,7 +91,7 @@ OpacityRangeTable OpacityRangeTable::build(const core::Vec4* table, int size,
                              ? (e.x != 0.0f || e.y != 0.0f || e.z != 0.0f || e.w != 0.0f)
                              : e.w > 0.0f;
     t.prefix_[size_t(i) + 1] = t.prefix_[size_t(i)] + (visible ? 1 : 0);
-    if (visible && t.firstVisible_ == size) t.firstVisible_ = i;
+    if (visible && t.rule_.firstVisible == size) t.rule_.firstVisible = i;
     if (visible && !previous) {
       ++runs;
       runBegin = i;
@@ -99,39 +100,39 @@ OpacityRangeTable OpacityRangeTable::build(const core::Vec4* table, int size,
     previous = visible;
   }
 
-  const float eps = t.eps_;
+  const float eps = t.rule_.eps;
   auto lowEntry = [&t, eps](float v) { return t.entryLo(v - eps); };
   auto highEntry = [&t, eps](float v) { return t.entryHi(v + eps); };
   switch (march.mode) {
     case core::Mode::Dvr:
       if (runs > 1) break;  // the prefix count answers
-      t.thresholds_ = true;
+      t.rule_.thresholds = true;
       if (runs == 0) {
-        t.neededLoMax_ = t.neededHiMin_ = t.fullLoMin_ = t.fullHiMax_ = kNever;
+        t.rule_.neededLoMax = t.rule_.neededHiMin = t.rule_.fullLoMin = t.rule_.fullHiMax = kNever;
         break;
       }
       // Reachable entries [lowEntry(lo), highEntry(hi)] meet the run [runBegin, runEnd] ...
-      t.neededHiMin_ = lowestTrue([&](float v) { return highEntry(v) >= runBegin; });
-      t.neededLoMax_ = highestTrue([&](float v) { return lowEntry(v) <= runEnd; });
+      t.rule_.neededHiMin = lowestTrue([&](float v) { return highEntry(v) >= runBegin; });
+      t.rule_.neededLoMax = highestTrue([&](float v) { return lowEntry(v) <= runEnd; });
       // ... or lie inside it.
-      t.fullLoMin_ = lowestTrue([&](float v) { return lowEntry(v) >= runBegin; });
-      t.fullHiMax_ = highestTrue([&](float v) { return highEntry(v) <= runEnd; });
+      t.rule_.fullLoMin = lowestTrue([&](float v) { return lowEntry(v) >= runBegin; });
+      t.rule_.fullHiMax = highestTrue([&](float v) { return highEntry(v) <= runEnd; });
       break;
     case core::Mode::Mip: {
-      t.thresholds_ = true;
-      const int first = t.firstVisible_;
-      t.neededHiMin_ = lowestTrue([&](float v) { return highEntry(v) >= first; });
-      t.neededLoMax_ = kInf;
-      t.fullLoMin_ = t.neededHiMin_;  // every sub-range's max is at least lo
-      t.fullHiMax_ = kInf;
+      t.rule_.thresholds = true;
+      const int first = t.rule_.firstVisible;
+      t.rule_.neededHiMin = lowestTrue([&](float v) { return highEntry(v) >= first; });
+      t.rule_.neededLoMax = kInf;
+      t.rule_.fullLoMin = t.rule_.neededHiMin;  // every sub-range's max is at least lo
+      t.rule_.fullHiMax = kInf;
       break;
     }
     case core::Mode::Iso: {
-      t.thresholds_ = true;
-      const float iso = t.iso_;
-      t.neededLoMax_ = highestTrue([&](float v) { return v - eps <= iso; });
-      t.neededHiMin_ = lowestTrue([&](float v) { return v + eps >= iso; });
-      t.fullLoMin_ = t.fullHiMax_ = kNever;
+      t.rule_.thresholds = true;
+      const float iso = t.rule_.iso;
+      t.rule_.neededLoMax = highestTrue([&](float v) { return v - eps <= iso; });
+      t.rule_.neededHiMin = lowestTrue([&](float v) { return v + eps >= iso; });
+      t.rule_.fullLoMin = t.rule_.fullHiMax = kNever;
       break;
     }
   }

@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "accel/minmax_octree.h"
+#include "accel/octree_view.h"
 #include "core/integrate.h"
 
 namespace volcast::accel {
@@ -36,52 +36,38 @@ class OpacityRangeTable {
                                  float valueMagnitude = 1.0f);
 
   // Some sample with a value in the range may change the image.
-  bool needed(NodeRange r) const noexcept {
-    if (thresholds_) return r.lo <= neededLoMax_ && r.hi >= neededHiMin_;
-    return visibleBetween(entryLo(r.lo - eps_), entryHi(r.hi + eps_)) > 0;
-  }
+  bool needed(NodeRange r) const noexcept { return view().needed(r); }
 
   // Every sub-range of the range is needed: a node may be emitted whole, without descending
   // (the union of its leaves' boxes is its box, so nothing is lost).
-  bool fullyNeeded(NodeRange r) const noexcept {
-    if (thresholds_) return r.lo >= fullLoMin_ && r.hi <= fullHiMax_;
-    const int a = entryLo(r.lo - eps_), b = entryHi(r.hi + eps_);
-    return visibleBetween(a, b) == b - a + 1;
+  bool fullyNeeded(NodeRange r) const noexcept { return view().fullyNeeded(r); }
+
+  // The plain view stage 1 traverses (valid while the table lives and is not rebuilt).
+  RangeTableView view() const noexcept {
+    RangeTableView v = rule_;
+    v.prefix = prefix_.data();
+    return v;
   }
 
-  core::Mode mode() const noexcept { return mode_; }
-  int size() const noexcept { return size_; }
-  float epsilon() const noexcept { return eps_; }
-  bool usesThresholds() const noexcept { return thresholds_; }
+  core::Mode mode() const noexcept { return rule_.mode; }
+  int size() const noexcept { return rule_.size; }
+  float epsilon() const noexcept { return rule_.eps; }
+  bool usesThresholds() const noexcept { return rule_.thresholds; }
   // With thresholds: a range is needed iff lo <= neededLoMax() and hi >= neededHiMin() (NaN:
   // never); for one value v, iff neededHiMin() <= v <= neededLoMax().
-  float neededLoMax() const noexcept { return neededLoMax_; }
-  float neededHiMin() const noexcept { return neededHiMin_; }
+  float neededLoMax() const noexcept { return rule_.neededLoMax; }
+  float neededHiMin() const noexcept { return rule_.neededHiMin; }
   // Index of the first visible table entry (size() when none is visible).
-  int firstVisible() const noexcept { return firstVisible_; }
+  int firstVisible() const noexcept { return rule_.firstVisible; }
 
   // First and last table entry a value can reach through the interpolated lookup (the same
   // float arithmetic as core::lookupTable after core::normalizeScalar).
-  int entryLo(float v) const noexcept { return entryIndex(v); }
-  int entryHi(float v) const noexcept { return entryIndex(v) + 1; }
+  int entryLo(float v) const noexcept { return rule_.entryIndex(v); }
+  int entryHi(float v) const noexcept { return rule_.entryIndex(v) + 1; }
 
  private:
-  int entryIndex(float v) const noexcept {
-    const float x = core::normalizeScalar(v, windowLo_, windowInvWidth_) * float(size_ - 1);
-    const int i = int(x);
-    return i > size_ - 2 ? size_ - 2 : i;
-  }
-  int visibleBetween(int a, int b) const noexcept { return prefix_[b + 1] - prefix_[a]; }
-
-  core::Mode mode_ = core::Mode::Dvr;
-  float windowLo_ = 0, windowInvWidth_ = 1, iso_ = 0, eps_ = 1e-5f;
-  int size_ = 0;
-  int firstVisible_ = 0;
+  RangeTableView rule_;          // everything but the prefix pointer (view() sets it)
   std::vector<int32_t> prefix_;  // prefix_[i]: visible entries among [0, i)
-  // Threshold form: needed <=> lo <= neededLoMax_ && hi >= neededHiMin_; fully needed <=>
-  // lo >= fullLoMin_ && hi <= fullHiMax_ (NaN: never).
-  bool thresholds_ = false;
-  float neededLoMax_ = 0, neededHiMin_ = 0, fullLoMin_ = 0, fullHiMax_ = 0;
 };
 
 }  // namespace volcast::accel

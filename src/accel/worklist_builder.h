@@ -22,6 +22,7 @@
 
 #include "accel/lattice_spans.h"
 #include "accel/minmax_octree.h"
+#include "accel/octree_view.h"
 #include "accel/opacity_range_table.h"
 #include "core/frame.h"
 #include "volcast/render_options.h"
@@ -64,6 +65,7 @@ struct Worklist {
   }
 };
 
+// The CPU's stage 1: accel/region_builder.h's buildRegionList per region, on OpenMP threads.
 class WorklistBuilder {
  public:
   explicit WorklistBuilder(const MinMaxOctree& tree) : tree_(&tree) {}
@@ -75,17 +77,27 @@ class WorklistBuilder {
                            int tileBegin, int tileEnd, const WorklistBuildOptions& options,
                            Worklist& out);
 
- private:
   // Corner rays of one row of region corners: lists of columns [colFirst, colFirst + count).
   struct CornerRow {
     int colFirst = 0;
     std::vector<uint32_t> begin;  // count + 1 offsets into spans
     std::vector<LatticeSpan> spans;
   };
+  using CornerRows = std::vector<CornerRow>;
+
+ private:
+  void indexCorners(const core::TileGeometry& g, int firstRegion, int regionCount);
+  void traceCornerRows(const core::FrameParams& f, const OctreeView& tree,
+                       const RangeTableView& table, int firstRegion, int regionCount, int threads,
+                       WorklistBuildStats& st);
+  void buildRegions(const core::FrameParams& f, const OctreeView& tree, const RangeTableView& table,
+                    const WorklistBuildOptions& o, int firstRegion, int regionCount, int threads,
+                    WorklistBuildStats& st);
+  void compact(int firstRegion, int regionCount, int cap, int threads, Worklist& out) const;
 
   const MinMaxOctree* tree_;
   std::vector<int> xIndex_, yIndex_, xs_, ys_, rowColMin_, rowColMax_;
-  std::vector<CornerRow> rows_;
+  CornerRows rows_;
   std::vector<core::RaySegment> regionScratch_;
   std::vector<uint32_t> regionCount_;
 };

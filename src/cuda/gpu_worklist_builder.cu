@@ -1,8 +1,7 @@
-// Stage 1 on the GPU: one thread per region runs gpu_worklist_region.h (shared with the CPU
-// tests), then a scan and a compaction give the flat layout. Compiled without FMA contraction
-// (src/cuda/cuda_target.cmake) so that it rounds as the host builder does.
+// Stage 1 on the GPU: one thread per region runs accel/region_builder.h (the CPU builder's
+// code, host + device), then a scan and a compaction give the flat layout. Compiled without FMA
+// contraction (src/cuda/cuda_target.cmake) so that it rounds as the host builder does.
 #include "cuda/gpu_worklist_builder.h"
-#include "cuda/gpu_worklist_region.h"
 
 #include <cuda_runtime.h>
 
@@ -20,12 +19,11 @@ namespace volcast::cuda {
 
 namespace {
 
-using gpustage1::DeviceOctree;
-using gpustage1::DeviceRangeTable;
-using gpustage1::RangeF;
+using accel::NodeRange;
+using accel::OctreeView;
+using accel::RangeTableView;
 constexpr int kBuildThreads = 128;
-static_assert(GpuWorklistBuilder::kMaxLevels == gpustage1::kMaxLevels);
-static_assert(GpuWorklistBuilder::kMaxOpenSpans == gpustage1::kOpen);
+static_assert(GpuWorklistBuilder::kMaxLevels <= accel::kOctreeMaxLevels);
 
 __device__ double warpSum(double v) {
   for (int o = 16; o > 0; o >>= 1)
@@ -36,22 +34,20 @@ __device__ double warpSum(double v) {
 // One thread per region: its list into scratch[r * cap ...], its length into counts[r].
 __global__ void __launch_bounds__(kBuildThreads)
     buildRegionsKernel(const __grid_constant__ core::FrameParams f,
-                       const __grid_constant__ DeviceOctree tree, const DeviceRangeTable table,
+                       const __grid_constant__ OctreeView tree, const RangeTableView table,
                        int conservative, int cap, int regionCount, core::RaySegment* scratch,
                        uint32_t* counts, double* coverage) {
   // coverage: [inside, listed, traced regions], summed per warp (the block is whole warps)
   const int r = int(blockIdx.x) * blockDim.x + int(threadIdx.x);
-  double inside = 0, listed = 0, traced = 0;
+  accel::RegionTally tally;
   if (r < regionCount) {
-    bool t = false;
-    const int n = gpustage1::buildRegionList(f, tree, table, conservative != 0, cap, r,
-                                             scratch + size_t(r) * size_t(cap), inside, listed, t);
-    traced = t ? 1.0 : 0.0;
+    const int n = gpuRegionList(f, tree, table, conservative != 0, cap, r,
+                                scratch + size_t(r) * size_t(cap), tally);
     counts[r] = uint32_t(n);
   }
-  inside = warpSum(inside);
-  listed = warpSum(listed);
-  traced = warpSum(traced);
+  const double inside = warpSum(tally.inside);
+  const double listed = warpSum(tally.listed);
+  const double traced = warpSum(double(tally.regions));
   if ((threadIdx.x & 31) == 0 && traced != 0) {
     atomicAdd(coverage, inside);
     atomicAdd(coverage + 1, listed);
@@ -76,8 +72,8 @@ __global__ void compactKernel(const core::RaySegment* scratch, const uint32_t* b
 }  // namespace
 
 struct GpuWorklistBuilder::Impl {
-  DeviceOctree tree;
-  DeviceBuffer<RangeF> nodes;
+  OctreeView tree;
+  DeviceBuffer<NodeRange> nodes;
   DeviceBuffer<int> prefix;
   DeviceBuffer<core::RaySegment> scratch, segments;
   DeviceBuffer<uint32_t> counts, begin;
@@ -115,8 +111,8 @@ void GpuWorklistBuilder::setOctree(const OctreeUpload& t) {
     }
   }
   Impl& m = *impl_;
-  m.tree = DeviceOctree{};
-  m.nodes.upload(reinterpret_cast<const RangeF*>(t.nodes), t.nodeCount, m.stream.get());
+  m.tree = OctreeView{};
+  m.nodes.upload(reinterpret_cast<const NodeRange*>(t.nodes), t.nodeCount, m.stream.get());
   VOLCAST_CUDA_CHECK(cudaStreamSynchronize(m.stream.get()));
   m.tree.nodes = m.nodes.get();
   m.tree.levels = t.levels;
@@ -152,15 +148,7 @@ GpuBuildResult GpuWorklistBuilder::build(const core::FrameParams& f, const Range
   const int rc = int(regions);
 
   m.prefix.upload(table.prefix.data(), table.prefix.size(), s);
-  DeviceRangeTable dt;
-  dt.prefix = m.prefix.get();
-  dt.size = table.size;
-  dt.firstVisible = table.firstVisible;
-  dt.mode = int(table.mode);
-  dt.windowLo = table.windowLo;
-  dt.windowInvWidth = table.windowInvWidth;
-  dt.iso = table.iso;
-  dt.eps = table.eps;
+  const RangeTableView dt = prefixView(table, m.prefix.get());
 
   m.scratch.resize(std::max<size_t>(size_t(rc) * size_t(cap), 1));
   m.segments.resize(std::max<size_t>(size_t(rc) * size_t(cap), 1));

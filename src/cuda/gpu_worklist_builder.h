@@ -1,9 +1,8 @@
 // Stage 1 on the GPU (the modern alternative to the seed's CPU stage): one thread per region
-// traverses the min-max octree, uploaded once per volume, with the same arithmetic as
-// src/accel/worklist_builder.cpp (corner rays or the conservative region beam, the same
-// children-at-once traversal, lattice snapping, union, capping by merging the smallest gaps),
-// and writes the flat layout of core/worklist.h on the device. A region's list is the CPU
-// builder's list whenever it has at most kMaxOpenSpans disjoint spans before capping; beyond
+// runs the CPU builder's own code (accel/region_builder.h: corner rays or the conservative
+// region beam, lattice snapping, union, capping) over the min-max octree, uploaded once per
+// volume, and writes the flat layout of core/worklist.h on the device. A region's list is the
+// CPU builder's list whenever it has at most kMaxOpenSpans disjoint spans before capping; beyond
 // that the smallest gaps are merged early, which only adds samples (still conservative).
 // The interface is free of CUDA headers (the api layer compiles it with the host compiler).
 #pragma once
@@ -15,6 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "accel/octree_view.h"
+#include "accel/region_builder.h"
+#include "accel/span_set.h"
 #include "core/frame.h"
 #include "core/worklist.h"
 #include "volcast/error.h"
@@ -71,6 +73,21 @@ inline RangeTableUpload makeRangeTable(const core::Vec4* table, int size,
   return t;
 }
 
+// The table's prefix form as the kernel reads it (thresholds off: any table), prefix pointing at
+// a copy of t.prefix (on the device, or the host for tests).
+inline accel::RangeTableView prefixView(const RangeTableUpload& t, const int32_t* prefix) {
+  accel::RangeTableView v;
+  v.prefix = prefix;
+  v.size = t.size;
+  v.firstVisible = t.firstVisible;
+  v.mode = t.mode;
+  v.windowLo = t.windowLo;
+  v.windowInvWidth = t.windowInvWidth;
+  v.iso = t.iso;
+  v.eps = t.eps;
+  return v;
+}
+
 enum class GpuEssMode { Corners, Conservative };
 
 struct GpuBuildResult {
@@ -112,5 +129,16 @@ class GpuWorklistBuilder {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// One build thread's work, region r's list: the kernel's body (the CPU tests run it too).
+VOLCAST_HD inline int gpuRegionList(const core::FrameParams& f, const accel::OctreeView& tree,
+                                    const accel::RangeTableView& table, bool conservative, int cap,
+                                    int r, core::RaySegment* out, accel::RegionTally& tally) {
+  constexpr int kLevels = GpuWorklistBuilder::kMaxLevels;
+  accel::SpanSet<GpuWorklistBuilder::kMaxOpenSpans> spans;
+  const accel::TraceCorners<kLevels> corners{f, tree, table};
+  return accel::buildRegionList<kLevels>(f, tree, table, conservative, cap, r, spans, corners, out,
+                                         tally);
+}
 
 }  // namespace volcast::cuda

@@ -1,9 +1,11 @@
-// The GPU stage-1 kernel's code (src/cuda/gpu_worklist_region.h, host + device) run on the CPU
-// against src/accel's WorklistBuilder: every region's list must be the same bit for bit, and the
-// coverage sums the same, over random sparse volumes, cameras (perspective, orthographic,
-// axis-aligned with rays parallel to faces, inside the volume), TFs, modes and both skipping
-// modes. This is the check of the port that needs no GPU; the GPU test
-// StreamPipeline.GpuStageOneBuildsTheCpuBuildersLists repeats it on the device.
+// The GPU stage-1 kernel's body (cuda::gpuRegionList: accel/region_builder.h with the GPU's
+// fixed span set, prefix-form range table and per-region corner rays) run on the CPU against
+// src/accel's WorklistBuilder (growing span lists, threshold table, corner rays shared between
+// regions): every region's list must be the same bit for bit, and the coverage sums the same,
+// over random sparse volumes, cameras (perspective, orthographic, axis-aligned with rays
+// parallel to faces, inside the volume), TFs, modes and both skipping modes. This is the check
+// that needs no GPU; the GPU test StreamPipeline.GpuStageOneBuildsTheCpuBuildersLists repeats
+// it on the device.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -16,7 +18,6 @@
 #include "accel/worklist_builder.h"
 #include "accel_test_scenes.h"
 #include "cuda/gpu_worklist_builder.h"
-#include "cuda/gpu_worklist_region.h"
 #include "model/frame_setup.h"
 #include "volcast_testing/procedural.h"
 
@@ -24,31 +25,17 @@ namespace volcast::cuda {
 namespace {
 
 struct DeviceViews {
-  gpustage1::DeviceOctree tree;
-  gpustage1::DeviceRangeTable table;
+  accel::OctreeView tree;
+  accel::RangeTableView table;
   RangeTableUpload ranges;  // owns the prefix the view points at
 };
 
 DeviceViews viewsOf(const accel::MinMaxOctree& t, const std::vector<core::Vec4>& baked,
                     const core::MarchParams& m) {
   DeviceViews v;
-  v.tree.nodes = reinterpret_cast<const gpustage1::RangeF*>(t.levelData(0));
-  v.tree.levels = t.levelCount();
-  v.tree.leafSize = t.leafSize();
-  v.tree.dims = t.volumeDims();
-  for (int l = 0; l < t.levelCount(); ++l) {
-    v.tree.levelDims[l] = t.levelDims(l);
-    v.tree.levelOffset[l] = (unsigned long long)(t.levelData(l) - t.levelData(0));
-  }
+  v.tree = t.view();
   v.ranges = makeRangeTable(baked.data(), int(baked.size()), m, t.finiteMagnitude());
-  v.table.prefix = v.ranges.prefix.data();
-  v.table.size = v.ranges.size;
-  v.table.firstVisible = v.ranges.firstVisible;
-  v.table.mode = int(v.ranges.mode);
-  v.table.windowLo = v.ranges.windowLo;
-  v.table.windowInvWidth = v.ranges.windowInvWidth;
-  v.table.iso = v.ranges.iso;
-  v.table.eps = v.ranges.eps;
+  v.table = prefixView(v.ranges, v.ranges.prefix.data());
   return v;
 }
 
@@ -87,14 +74,11 @@ int differingRegions(const Case& c, EssMode ess, const accel::MinMaxOctree& tree
   const DeviceViews dv = viewsOf(tree, baked, f.march);
   const int cap = core::kMaxSegmentsPerRegion;
   std::vector<core::RaySegment> mine(static_cast<size_t>(cap));
-  double inside = 0, listed = 0;
-  uint64_t traced = 0;
+  accel::RegionTally tally;
   int differing = 0;
   for (int r = 0; r < cpu.regionCount(); ++r) {
-    bool t = false;
-    const int n = gpustage1::buildRegionList(f, dv.tree, dv.table, ess == EssMode::Conservative,
-                                             cap, r, mine.data(), inside, listed, t);
-    traced += t ? 1 : 0;
+    const int n = gpuRegionList(f, dv.tree, dv.table, ess == EssMode::Conservative, cap, r,
+                                mine.data(), tally);
     const uint32_t b = cpu.regionBegin[size_t(r)], e = cpu.regionBegin[size_t(r) + 1];
     bool same = uint32_t(n) == e - b;
     for (int i = 0; same && i < n; ++i) {
@@ -107,9 +91,9 @@ int differingRegions(const Case& c, EssMode ess, const accel::MinMaxOctree& tree
                     << listText(cpu.segments.data() + b, e - b);
     }
   }
-  EXPECT_EQ(traced, cs.regions) << c.what;
-  EXPECT_NEAR(inside, cs.insideLength, 1e-9 * (1 + cs.insideLength)) << c.what;
-  EXPECT_NEAR(listed, cs.listedLength, 1e-9 * (1 + cs.listedLength)) << c.what;
+  EXPECT_EQ(tally.regions, cs.regions) << c.what;
+  EXPECT_NEAR(tally.inside, cs.insideLength, 1e-9 * (1 + cs.insideLength)) << c.what;
+  EXPECT_NEAR(tally.listed, cs.listedLength, 1e-9 * (1 + cs.listedLength)) << c.what;
   return differing;
 }
 
