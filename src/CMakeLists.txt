@@ -10,7 +10,7 @@ file(GLOB VOLCAST_MODEL_SOURCES CONFIGURE_DEPENDS model/*.cpp)
 add_library(volcast_model STATIC ${VOLCAST_MODEL_SOURCES})
 target_include_directories(volcast_model PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(volcast_model PUBLIC volcast_core PRIVATE nlohmann_json::nlohmann_json
-                      volcast_warnings)
+                      OpenMP::OpenMP_CXX volcast_warnings)
 
 # io: one file per format.
 file(GLOB VOLCAST_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)

@@ -27,8 +27,8 @@
 #include "volcast/input_file.h"
 #include "volcast/io.h"
 #include "volcast/output_file.h"
+#include "volcast/phantom.h"
 #include "volcast/renderer.h"
-#include "volcast_testing/procedural.h"
 
 namespace volcast::cli {
 
@@ -111,8 +111,8 @@ std::vector<Dataset> loadManifest(const std::string& path) {
 }
 
 std::shared_ptr<Volume> phantomOfSize(int n) {
-  if (n <= 512) return std::make_shared<Volume>(testing::sheppLogan(n));
-  return std::make_shared<Volume>(testing::upsample2x(testing::sheppLogan(n / 2)));
+  if (n <= 512) return std::make_shared<Volume>(sheppLogan(n));
+  return std::make_shared<Volume>(upsample2x(sheppLogan(n / 2)));
 }
 
 RenderOptions baseOptions(int w, int h) {
@@ -444,9 +444,8 @@ int runBench(const BenchArgs& args) {
 
   std::vector<Dataset> sets;
   if (!args.noProcedural) {
-    sets.push_back({"phantom256", std::make_shared<Volume>(testing::sheppLogan(256)), "phantom"});
-    sets.push_back(
-        {"blobs256", std::make_shared<Volume>(testing::sparseBlobs(256, 24, 7)), "cool-warm"});
+    sets.push_back({"phantom256", std::make_shared<Volume>(sheppLogan(256)), "phantom"});
+    sets.push_back({"blobs256", std::make_shared<Volume>(sparseBlobs(256, 24, 7)), "cool-warm"});
   }
   if (!args.datasets.empty()) {
     for (Dataset& d : loadManifest(args.datasets))

@@ -5,7 +5,7 @@
 #include "arg_parsing.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
-#include "volcast_testing/procedural.h"
+#include "volcast/phantom.h"
 
 namespace volcast::cli {
 
@@ -25,7 +25,7 @@ void addVolumeSourceOptions(CLI::App& cmd, VolumeSourceArgs& a) {
 std::shared_ptr<Volume> loadVolumeSource(const VolumeSourceArgs& a, uint64_t* nonFinite) {
   std::shared_ptr<Volume> v;
   if (a.file.empty()) {
-    v = std::make_shared<Volume>(testing::sheppLogan(a.demoSize));
+    v = std::make_shared<Volume>(sheppLogan(a.demoSize));
   } else {
     LoadOptions opt;
     if (!a.format.empty()) opt.format = a.format;
