@@ -14,3 +14,8 @@ endif()
 # The bricked strict kernel (issue 7) likewise: the out-of-core path's CPU-exact check.
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/brick_kernel_strict.cu PROPERTIES
                             COMPILE_OPTIONS "--fmad=false")
+# Debug builds wait for the device after every launch (cuda_check.h); this forces it in others.
+option(VOLCAST_CUDA_SYNC_LAUNCHES "Synchronise and check after every kernel launch" OFF)
+if(VOLCAST_CUDA_SYNC_LAUNCHES)
+  target_compile_definitions(volcast_cuda PRIVATE VOLCAST_CUDA_SYNC_LAUNCHES=1)
+endif()

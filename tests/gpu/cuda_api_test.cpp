@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "gpu_test_support.h"
+#include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast {
@@ -130,7 +131,7 @@ TEST(CudaBackend, TileNeedingTooManyThreadsIsAUsageError) {
 TEST(CudaBackend, EveryPixelIsWrittenAndRendersRepeatBitForBit) {
   VOLCAST_REQUIRE_GPU();
   auto v = std::make_shared<Volume>(
-      testing::randomVolume({23, 31, 17}, VoxelType::U8, std::random_device{}()));
+      testing::randomVolume({23, 31, 17}, VoxelType::U8, volcast::testing::testSeed()));
   gputest::Scene s;
   s.volume = v;
   s.camera = Camera::orbit(*v, 10, 70);

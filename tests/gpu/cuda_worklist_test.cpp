@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "gpu_test_support.h"
+#include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast {
@@ -42,7 +43,7 @@ const RenderMode kModes[] = {RenderMode::Dvr, RenderMode::Mip, RenderMode::Iso};
 TEST(CudaWorklist, CoveringListsReproduceTheNoSkipImageExactly) {
   VOLCAST_REQUIRE_GPU();
   auto v = std::make_shared<Volume>(testing::sheppLogan(48));
-  const uint32_t seed = std::random_device{}();
+  const uint32_t seed = volcast::testing::testSeed();
   cuda::KernelOptions strict;
   strict.sampler = cuda::SamplerPath::Strict;
   for (RenderMode mode : kModes) {
@@ -62,8 +63,8 @@ TEST(CudaWorklist, CoveringListsReproduceTheNoSkipImageExactly) {
 
 TEST(CudaWorklist, ListsWithGapsAndEmptyRegionsMatchTheCpu) {
   VOLCAST_REQUIRE_GPU();
-  auto v = std::make_shared<Volume>(testing::sparseBlobs(40, 12, std::random_device{}()));
-  const uint32_t seed = std::random_device{}();
+  auto v = std::make_shared<Volume>(testing::sparseBlobs(40, 12, volcast::testing::testSeed()));
+  const uint32_t seed = volcast::testing::testSeed();
   cuda::KernelOptions strict;
   strict.sampler = cuda::SamplerPath::Strict;
   for (RenderMode mode : kModes) {
@@ -100,7 +101,7 @@ TEST(CudaWorklist, TilesOverflowingSharedMemoryReadTheirListsInPlace) {
   auto v = std::make_shared<Volume>(testing::sheppLogan(40));
   const Scene s = sceneOf(v, RenderMode::Dvr, true, Camera::orbit(*v, 20, 35));
   const gputest::HandWorklist w =
-      gputest::buildHandWorklist(frameOf(s), 40, 0.3f, std::random_device{}());
+      gputest::buildHandWorklist(frameOf(s), 40, 0.3f, volcast::testing::testSeed());
   const cuda::WorklistInput in = w.input();
   cuda::FrameResult big, small;
   const Image a = gputest::Gpu::instance().render(s, cuda::KernelOptions{}, &in, &big);

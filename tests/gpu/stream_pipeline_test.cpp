@@ -13,6 +13,7 @@
 #include "api/cuda_pipeline_backend.h"
 #include "cuda/gpu_worklist_builder.h"
 #include "gpu_test_support.h"
+#include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast {
@@ -86,7 +87,7 @@ const RenderMode kModes[] = {RenderMode::Dvr, RenderMode::Mip, RenderMode::Iso};
 
 TEST(StreamPipeline, PipelinedEqualsSingleShotForEveryUnitSize) {
   VOLCAST_REQUIRE_GPU();
-  const uint32_t seed = std::random_device{}();
+  const uint32_t seed = volcast::testing::testSeed();
   auto v = std::make_shared<Volume>(testing::sparseBlobs(64, 14, seed));
   auto r = makeCudaPipelineRenderer();
   for (RenderMode mode : kModes) {
@@ -218,7 +219,7 @@ void compareGpuAndCpuLists(const Volume& v, const Camera& cam, RenderOptions o, 
 
 TEST(StreamPipeline, GpuStageOneBuildsTheCpuBuildersLists) {
   VOLCAST_REQUIRE_GPU();
-  const uint32_t seed = std::random_device{}();
+  const uint32_t seed = volcast::testing::testSeed();
   auto v = std::make_shared<Volume>(testing::sparseBlobs(72, 16, seed));
   for (const auto& [name, cam] : gputest::testCameras(*v)) {
     for (RenderMode mode : kModes) {
@@ -249,7 +250,7 @@ TEST(StreamPipeline, GpuStageOneBuildsTheCpuBuildersLists) {
 
 TEST(StreamPipeline, GpuStageOneImageEqualsCpuStageOneImage) {
   VOLCAST_REQUIRE_GPU();
-  auto v = std::make_shared<Volume>(testing::sparseBlobs(64, 12, std::random_device{}()));
+  auto v = std::make_shared<Volume>(testing::sparseBlobs(64, 12, volcast::testing::testSeed()));
   auto r = makeCudaPipelineRenderer();
   for (RenderMode mode : kModes) {
     Scene s = sceneOf(v, Camera::orbit(*v, 15, 50), 120, 90, mode, EssMode::Conservative);
@@ -275,7 +276,7 @@ TEST(StreamPipeline, EdgeCasesMatchTheNoSkipRender) {
   VOLCAST_REQUIRE_GPU();
   auto v = std::make_shared<Volume>(testing::sheppLogan(40));
   auto r = makeCudaPipelineRenderer();
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   const Dims d = v->dims();
   const std::array<float, 3> inside{0.45f * float(d.x - 1), 0.5f * float(d.y - 1),
                                     0.52f * float(d.z - 1)};

@@ -9,6 +9,7 @@
 
 #include "core/frame.h"
 #include "model/frame_setup.h"
+#include "test_seed.h"
 #include "volcast/camera.h"
 #include "volcast_testing/procedural.h"
 
@@ -72,7 +73,7 @@ TEST(CoreMarch, SamplesSitOnTheGlobalLatticeInsideTheSegment) {
 }
 
 TEST(CoreMarch, SplittingASegmentChangesNothing) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   std::uniform_real_distribution<float> u(0, 1);
   Scene s = randomScene(rng());
   const core::TableClassifier classify{s.table.data(), int(s.table.size())};

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "core/sampling.h"
+#include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast {
@@ -12,7 +13,7 @@ namespace {
 using core::make3;
 
 TEST(CoreSampling, TrilinearIsExactOnRandomLinearFields) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   std::uniform_real_distribution<float> coef(-3, 3), unit(0, 1);
   for (int trial = 0; trial < 20; ++trial) {
     const float c0 = coef(rng), cx = coef(rng), cy = coef(rng), cz = coef(rng);
@@ -46,7 +47,7 @@ TEST(CoreSampling, ReadsOutsideClampToTheEdge) {
 }
 
 TEST(CoreSampling, GradientOfLinearFieldRespectsSpacing) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   std::uniform_real_distribution<float> coef(-2, 2), sp(0.3f, 3.0f);
   for (int trial = 0; trial < 10; ++trial) {
     const float cx = coef(rng), cy = coef(rng), cz = coef(rng);

@@ -8,6 +8,7 @@
 #include "core/classify.h"
 #include "core/composite.h"
 #include "core/shading.h"
+#include "test_seed.h"
 
 namespace volcast {
 namespace {
@@ -39,7 +40,7 @@ TEST(CoreShading, HeadlightOnAFacingSurfaceGivesAmbientDiffuseAndFullSpecular) {
 
 TEST(CoreShading, TwoSidedSurfacesLookTheSameFromEitherSide) {
   const core::ShadingParams p = params();
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   std::uniform_real_distribution<float> u(-1, 1);
   for (int i = 0; i < 100; ++i) {
     const Vec3 g = make3(u(rng), u(rng), u(rng));

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "core/aabb.h"
+#include "test_seed.h"
 
 namespace volcast {
 namespace {
@@ -80,7 +81,7 @@ TEST(CoreSlab, TMaxClipsTheInterval) {
 }
 
 TEST(CoreSlab, RandomRaysAgreeWithABruteForceInsideTest) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   std::uniform_real_distribution<float> pos(-6, 8), dir(-1, 1), u(0, 1);
   int hits = 0;
   for (int trial = 0; trial < 2000; ++trial) {

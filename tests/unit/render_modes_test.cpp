@@ -6,6 +6,7 @@
 
 #include "core/frame.h"
 #include "model/frame_setup.h"
+#include "test_seed.h"
 #include "volcast/renderer.h"
 #include "volcast_testing/procedural.h"
 
@@ -29,7 +30,7 @@ Camera columnCamera(const Volume& v) {
 }
 
 TEST(RenderModes, MipIsTheColumnMaximumOfARandomVolume) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   const Dims d{13, 17, 11};
   auto vol = std::make_shared<Volume>(testing::randomVolume(d, VoxelType::U16, rng(), 0, 65535));
   auto r = Renderer::create(Backend::Cpu);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "test_seed.h"
 #include "test_support.h"
 
 namespace volcast {
@@ -47,7 +48,7 @@ std::string writeTinyDataset(const std::string& dir, uint32_t seed) {
 TEST(StreamBenchCli, WritesTheReportWithCpuFiguresAndNamesWhatIsMissing) {
   const std::string dir = testing::testOutputPath("stream_bench");
   std::filesystem::remove_all(dir);
-  const std::string manifest = writeTinyDataset(dir, std::random_device{}());
+  const std::string manifest = writeTinyDataset(dir, volcast::testing::testSeed());
   const CliRun r = runCli("bench --no-procedural --datasets " + manifest +
                           " --experiments cpu,datasets --image 24 --frames 1 --cpu-frames 1 "
                           "--warmup 0 --out " +

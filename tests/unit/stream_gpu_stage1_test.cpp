@@ -19,6 +19,7 @@
 #include "accel_test_scenes.h"
 #include "cuda/gpu_worklist_builder.h"
 #include "model/frame_setup.h"
+#include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast::cuda {
@@ -98,7 +99,7 @@ int differingRegions(const Case& c, EssMode ess, const accel::MinMaxOctree& tree
 }
 
 TEST(StreamGpuStage1, RegionListsEqualTheCpuBuildersBitForBit) {
-  const uint32_t seed = std::random_device{}();
+  const uint32_t seed = volcast::testing::testSeed();
   std::mt19937 rng(seed);
   const Volume blobs = testing::sparseBlobs(56, 14, seed);
   Volume phantom = testing::sheppLogan(40, VoxelType::U16);

@@ -6,12 +6,13 @@
 #include <random>
 
 #include "cuda/pipeline_plan.h"
+#include "test_seed.h"
 
 namespace volcast::cuda {
 namespace {
 
 TEST(StreamPlan, UnitsCoverEveryTileOnceIncludingAShortLastUnit) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   for (int trial = 0; trial < 200; ++trial) {
     const int tiles = 1 + int(rng() % 5000), n = 1 + int(rng() % 700);
     const int units = unitCount(tiles, n);
@@ -98,7 +99,7 @@ double measureOn(const std::vector<Interval>& v, double t) {
 }
 
 TEST(StreamPlan, OverlapStatisticsMatchABruteForceTimeline) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   std::uniform_real_distribution<double> u(0.0, 10.0);
   for (int trial = 0; trial < 50; ++trial) {
     std::vector<Interval> a, b;

@@ -22,6 +22,7 @@
 #include "cuda/pipeline_plan.h"
 #include "cuda/pipeline_scheduler.h"
 #include "model/frame_setup.h"
+#include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast::cuda {
@@ -195,7 +196,7 @@ void runAndCompare(const Scene& s, int unitTiles, int workers, int slotCount, Es
 }
 
 TEST(StreamScheduler, GatheredUnitsEqualTheWholeFrameForEveryUnitSize) {
-  const uint32_t seed = std::random_device{}();
+  const uint32_t seed = volcast::testing::testSeed();
   const Scene s(83, 61, seed);  // odd size: 3 x 16 tiles of 32 x 4, the last ones clipped
   const int tiles = s.frame.tiles.tileCount();
   for (int n : {1, 3, 7, tiles}) {
@@ -207,7 +208,7 @@ TEST(StreamScheduler, GatheredUnitsEqualTheWholeFrameForEveryUnitSize) {
 }
 
 TEST(StreamScheduler, OneSlotManyWorkersAndOneByOneImage) {
-  const uint32_t seed = std::random_device{}();
+  const uint32_t seed = volcast::testing::testSeed();
   const Scene s(64, 40, seed);
   runAndCompare(s, 2, 6, 1, EssMode::Conservative, seed);  // workers wait for the only slot
   const Scene tiny(1, 1, seed);

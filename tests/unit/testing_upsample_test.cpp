@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "test_seed.h"
 #include "volcast/error.h"
 #include "volcast_testing/procedural.h"
 
@@ -25,7 +26,7 @@ TEST(Upsample2x, RampKeepsItsShapeAtHalfTheSlope) {
   ASSERT_EQ(up.dims().x, 18);
   ASSERT_EQ(up.dims().y, 10);
   ASSERT_EQ(up.dims().z, 8);
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   for (int i = 0; i < 200; ++i) {
     const int64_t X = rng() % 18, Y = rng() % 10, Z = rng() % 8;
     const double c = std::clamp((X + 0.5) / 2 - 0.5, 0.0, 8.0);

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "model/frame_setup.h"
+#include "test_seed.h"
 #include "test_support.h"
 #include "volcast/error.h"
 #include "volcast/transfer_function.h"
@@ -49,7 +50,7 @@ void expectSame(const TransferFunction& a, const TransferFunction& b) {
 }
 
 TEST(TfJson, RandomTransferFunctionsRoundTripExactly) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   for (int i = 0; i < 50; ++i) {
     const TransferFunction tf = randomTf(rng);
     expectSame(tf, TransferFunction::fromJson(tf.toJson()));
@@ -57,7 +58,7 @@ TEST(TfJson, RandomTransferFunctionsRoundTripExactly) {
 }
 
 TEST(TfJson, SaveAndLoadThroughAFile) {
-  std::mt19937 rng(std::random_device{}());
+  std::mt19937 rng(volcast::testing::testSeed());
   const TransferFunction tf = randomTf(rng);
   const std::string path = testing::testOutputPath("tf_round_trip.json");
   tf.save(path);

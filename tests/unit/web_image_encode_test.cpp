@@ -7,6 +7,7 @@
 #include <random>
 
 #include "server/image_encode.h"
+#include "test_seed.h"
 #include "test_support.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
@@ -32,8 +33,7 @@ Image randomImage(int w, int h, unsigned seed, bool smooth) {
 }
 
 TEST(WebImageEncode, SrgbBytesMatchTheFormula) {
-  std::random_device rd;
-  const unsigned seed = rd();
+  const unsigned seed = volcast::testing::testSeed();
   Image img = randomImage(37, 11, seed, false);
   img.data()[0] = -0.5f;  // out of range on both sides and NaN clamp
   img.data()[1] = 7.0f;
@@ -53,8 +53,7 @@ TEST(WebImageEncode, SrgbBytesMatchTheFormula) {
 }
 
 TEST(WebImageEncode, PngFramesAreLossless) {
-  std::random_device rd;
-  const unsigned seed = rd();
+  const unsigned seed = volcast::testing::testSeed();
   const Rgb8 rgb = toSrgb8(randomImage(53, 29, seed, false));
   const std::vector<unsigned char> png = encodePng(rgb, 1);
   const std::string path = testing::testOutputPath("web_frame.png");

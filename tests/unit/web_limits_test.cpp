@@ -5,6 +5,7 @@
 
 #include "server/histogram.h"
 #include "server/rate_limiter.h"
+#include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast::web {
@@ -39,8 +40,7 @@ TEST(WebRateLimiter, SustainedFloodGetsOnlyTheRate) {
 }
 
 TEST(WebHistogram, CountsEveryVoxelInItsBin) {
-  std::random_device rd;
-  const unsigned seed = rd();
+  const unsigned seed = volcast::testing::testSeed();
   const Volume v = testing::randomVolume({17, 9, 13}, VoxelType::U16, seed, 100, 4000);
   const Histogram h = computeHistogram(v, 64);
   const ValueRange r = v.valueRange();

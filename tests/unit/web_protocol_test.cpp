@@ -6,6 +6,7 @@
 #include <random>
 
 #include "server/protocol.h"
+#include "test_seed.h"
 #include "volcast/error.h"
 #include "volcast/json_limits.h"
 #include "volcast_testing/procedural.h"
@@ -137,8 +138,7 @@ TEST(WebProtocol, NestingDepthIgnoresBracketsInStrings) {
 }
 
 TEST(WebProtocol, RandomJunkAndMutationsAreRefusedCleanly) {
-  std::random_device rd;
-  const unsigned seed = rd();
+  const unsigned seed = volcast::testing::testSeed();
   std::mt19937 rng(seed);
   const std::string valid = R"({"type":"update","seq":3,"interactive":true,"camera":{"azimuth":10,)"
                             R"("elevation":5,"distance":1.2,"pan":[0.1,0.2]},"size":[64,48],)"
