@@ -205,4 +205,11 @@ BrickNeeds planBrickNeeds(const core::BrickLayout& l, const BrickRanges& ranges,
   return out;
 }
 
+int brickShiftOf(int brickSize) noexcept {
+  for (int s = 1; s <= 10; ++s) {
+    if (brickSize == (1 << s)) return s;
+  }
+  return -1;
+}
+
 }  // namespace volcast::accel

@@ -70,4 +70,7 @@ BrickNeeds planBrickNeeds(const core::BrickLayout& layout, const BrickRanges& ra
                           const OpacityRangeTable& table, const core::FrameParams& frame,
                           int threads = 0);
 
+// log2 of a brick size, or -1 when it is not a power of two in 2..1024.
+int brickShiftOf(int brickSize) noexcept;
+
 }  // namespace volcast::accel

@@ -18,8 +18,8 @@
 //    bricks they wait for; those are loaded (up to P) and another pass runs, until none is left.
 //    Every such pass lets every ray that got its brick advance, so it ends.
 //
-// The target (BrickPassTarget) runs the passes: the CPU reference (brick_host_renderer.h) or the
-// GPU (src/api/cuda_bricked_backend.cpp). Tickets number passes and uploads; a pass waits for
+// The target (BrickPassTarget) runs the passes: the CPU reference (cpu/brick_host_renderer.h) or
+// the GPU (src/api/cuda_bricked_backend.cpp). Tickets number passes and uploads; a pass waits for
 // every upload issued before it, an upload for the pass it names (the last one that read the
 // slots it overwrites). At most two passes are in flight.
 #pragma once

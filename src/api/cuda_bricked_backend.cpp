@@ -8,13 +8,13 @@
 #include <span>
 #include <type_traits>
 
-#include "accel/brick_host_renderer.h"
 #include "accel/brick_plan.h"
 #include "accel/brick_scheduler.h"
 #include "accel/minmax_octree.h"
 #include "accel/opacity_range_cache.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
+#include "api/cuda_pipeline_backend.h"
 #include "api/cuda_voxel_kind.h"
 #include "api/residency.h"
 #include "core/brick_march.h"
@@ -275,7 +275,7 @@ class BudgetedCudaRenderer final : public Renderer, public ResidencyAware {
       bricked_ = b.get();
       inner_ = std::move(b);
     } else {
-      inner_ = Renderer::create(Backend::Cuda);
+      inner_ = makeCudaPipelineRenderer();
       inner_->setVolume(volume);
     }
     report_ = r;

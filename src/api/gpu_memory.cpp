@@ -1,4 +1,4 @@
-// GPU memory options, their parsing and reports, and Renderer::create with a budget.
+// GPU memory options, their parsing and reports.
 #include "volcast/gpu_memory.h"
 
 #include <cctype>
@@ -6,13 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include "api/cpu_backend.h"
 #include "api/residency.h"
 #include "volcast/error.h"
-
-#if VOLCAST_WITH_CUDA
-#include "api/cuda_bricked_backend.h"
-#endif
 
 namespace volcast {
 
@@ -125,23 +120,6 @@ const ResidencyReport* residencyOf(const Renderer& renderer) noexcept {
 const BrickedFrameReport* lastBrickedFrame(const Renderer& renderer) noexcept {
   const auto* r = dynamic_cast<const ResidencyAware*>(&renderer);
   return r ? r->lastBrickedFrame() : nullptr;
-}
-
-std::unique_ptr<Renderer> Renderer::create(Backend backend, const GpuMemoryOptions& memory) {
-  memory.validate();
-  switch (backend) {
-    case Backend::Cpu:
-      return makeCpuRenderer();
-    case Backend::Cuda:
-#if VOLCAST_WITH_CUDA
-      if (cudaDeviceAvailable()) return makeBudgetedCudaRenderer(memory);
-#endif
-      return create(Backend::Cuda);  // the plain factory's error: no device, or no CUDA build
-    case Backend::Auto:
-      if (cudaDeviceAvailable()) return create(Backend::Cuda, memory);
-      return makeCpuRenderer();
-  }
-  return makeCpuRenderer();
 }
 
 }  // namespace volcast

@@ -1,27 +1,35 @@
+// Renderer::create, the one factory: which renderer a backend and a GPU memory budget get.
 #include "volcast/renderer.h"
 
 #include "api/cpu_backend.h"
+#include "api/cuda_device.h"
 #include "volcast/cuda_interop.h"
 #include "volcast/error.h"
+#include "volcast/gpu_memory.h"
 
 #if VOLCAST_WITH_CUDA
-#include "api/cuda_backend.h"
+#include "api/cuda_bricked_backend.h"
 #include "api/cuda_pipeline_backend.h"
+#include "cuda/cuda_renderer.h"
 #include "cuda/stream_sync.h"
 #endif
 
 namespace volcast {
+
+int cudaDeviceCount() noexcept {
+#if VOLCAST_WITH_CUDA
+  return cuda::deviceCount();
+#else
+  return 0;
+#endif
+}
 
 bool cudaBackendBuilt() noexcept {
   return VOLCAST_WITH_CUDA != 0;
 }
 
 bool cudaDeviceAvailable() noexcept {
-#if VOLCAST_WITH_CUDA
   return cudaDeviceCount() > 0;
-#else
-  return false;
-#endif
 }
 
 void synchronizeCudaStream(std::uintptr_t stream) {
@@ -33,25 +41,46 @@ void synchronizeCudaStream(std::uintptr_t stream) {
 #endif
 }
 
-std::unique_ptr<Renderer> Renderer::create(Backend backend) {
-  switch (backend) {
-    case Backend::Cpu:
-      return makeCpuRenderer();
-    case Backend::Cuda:
+namespace {
+
+// The CUDA renderer the options ask for: the budgeted one (in core or bricked) with a memory
+// budget, else the streaming pipeline (one launch for --ess none, units otherwise).
+std::unique_ptr<Renderer> createCuda(const GpuMemoryOptions* memory) {
 #if VOLCAST_WITH_CUDA
-      // The streaming pipeline (issue 6): one launch for --ess none, units otherwise.
-      if (cudaDeviceAvailable()) return makeCudaPipelineRenderer();
-      throw Error(ErrorKind::Runtime, "--backend cuda: no CUDA device is present");
+  if (!cudaDeviceAvailable()) {
+    throw Error(ErrorKind::Runtime, "--backend cuda: no CUDA device is present");
+  }
+  if (memory) return makeBudgetedCudaRenderer(*memory);
+  return makeCudaPipelineRenderer();
 #else
-      throw Error(
-          ErrorKind::Usage,
-          "--backend cuda: this build has no CUDA backend (configure with VOLCAST_CUDA=ON)");
+  (void)memory;
+  throw Error(ErrorKind::Usage,
+              "--backend cuda: this build has no CUDA backend (configure with VOLCAST_CUDA=ON)");
 #endif
+}
+
+std::unique_ptr<Renderer> createFor(Backend backend, const GpuMemoryOptions* memory) {
+  switch (backend) {
+    case Backend::Cuda:
+      return createCuda(memory);
     case Backend::Auto:
-      if (cudaDeviceAvailable()) return create(Backend::Cuda);
+      if (cudaDeviceAvailable()) return createCuda(memory);
       return makeCpuRenderer();
+    case Backend::Cpu:
+      break;
   }
   return makeCpuRenderer();
+}
+
+}  // namespace
+
+std::unique_ptr<Renderer> Renderer::create(Backend backend) {
+  return createFor(backend, nullptr);
+}
+
+std::unique_ptr<Renderer> Renderer::create(Backend backend, const GpuMemoryOptions& memory) {
+  memory.validate();
+  return createFor(backend, &memory);
 }
 
 }  // namespace volcast

@@ -232,29 +232,9 @@ struct BrickRenderer::Impl {
 };
 
 BrickRenderer::BrickRenderer(int device) : impl_(nullptr) {
-  const int n = deviceCount();
-  if (device < 0 || device >= n) {
-    throw Error(ErrorKind::Runtime, "bricked CUDA renderer: device " + std::to_string(device) +
-                                        " requested, but " + std::to_string(n) +
-                                        " CUDA device(s) are present");
-  }
-  VOLCAST_CUDA_CHECK(cudaSetDevice(device));
+  DeviceInfo info = openDevice(device, "bricked CUDA renderer");
   impl_ = std::make_unique<Impl>();
-  cudaDeviceProp p{};
-  VOLCAST_CUDA_CHECK(cudaGetDeviceProperties(&p, device));
-  DeviceInfo& d = impl_->info;
-  d.ordinal = device;
-  d.name = p.name;
-  d.computeMajor = p.major;
-  d.computeMinor = p.minor;
-  d.smCount = p.multiProcessorCount;
-  VOLCAST_CUDA_CHECK(cudaDeviceGetAttribute(&d.clockKHz, cudaDevAttrClockRate, device));
-  d.totalBytes = p.totalGlobalMem;
-  d.sharedPerBlock = p.sharedMemPerBlock;
-  d.sharedPerBlockOptin = p.sharedMemPerBlockOptin;
-  d.l2Bytes = size_t(p.l2CacheSize);
-  for (int i = 0; i < 3; ++i)
-    d.maxTexture3D[i] = p.maxTexture3D[i];
+  impl_->info = std::move(info);
   impl_->counters.resize(2);
 }
 

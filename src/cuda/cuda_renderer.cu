@@ -120,6 +120,44 @@ int deviceCount() noexcept {
   return n;
 }
 
+DeviceInfo openDevice(int device, const char* what) {
+  const int n = deviceCount();
+  if (device < 0 || device >= n) {
+    throw Error(ErrorKind::Runtime, std::string(what) + ": device " + std::to_string(device) +
+                                        " requested, but " + std::to_string(n) +
+                                        " CUDA device(s) are present");
+  }
+  VOLCAST_CUDA_CHECK(cudaSetDevice(device));
+  cudaDeviceProp p{};
+  VOLCAST_CUDA_CHECK(cudaGetDeviceProperties(&p, device));
+  DeviceInfo d;
+  d.ordinal = device;
+  d.name = p.name;
+  d.computeMajor = p.major;
+  d.computeMinor = p.minor;
+  d.smCount = p.multiProcessorCount;
+  VOLCAST_CUDA_CHECK(cudaDeviceGetAttribute(&d.clockKHz, cudaDevAttrClockRate, device));
+  d.totalBytes = p.totalGlobalMem;
+  d.sharedPerBlock = p.sharedMemPerBlock;
+  d.sharedPerBlockOptin = p.sharedMemPerBlockOptin;
+  d.l2Bytes = size_t(p.l2CacheSize);
+  for (int i = 0; i < 3; ++i)
+    d.maxTexture3D[i] = p.maxTexture3D[i];
+  return d;
+}
+
+int checkedBlockThreads(const core::TileGeometry& g) {
+  const int threads = blockThreadsFor(g);
+  if (threads > kMaxBlockThreads) {
+    throw Error(ErrorKind::Usage, "CUDA renderer: tile " + std::to_string(g.tileWidth) + "x" +
+                                      std::to_string(g.tileHeight) + " with regions of k=" +
+                                      std::to_string(g.regionSize) + " needs " +
+                                      std::to_string(threads) + " threads per block; at most " +
+                                      std::to_string(kMaxBlockThreads) + " are supported");
+  }
+  return threads;
+}
+
 std::string DeviceInfo::describe() const {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%s (sm_%d%d, %d SMs, %.1f GiB)", name.c_str(), computeMajor,
@@ -210,29 +248,9 @@ struct FrameRenderer::Impl {
 };
 
 FrameRenderer::FrameRenderer(int device) : impl_(nullptr) {
-  const int n = deviceCount();
-  if (device < 0 || device >= n) {
-    throw Error(ErrorKind::Runtime, "CUDA renderer: device " + std::to_string(device) +
-                                        " requested, but " + std::to_string(n) +
-                                        " CUDA device(s) are present");
-  }
-  VOLCAST_CUDA_CHECK(cudaSetDevice(device));
+  DeviceInfo info = openDevice(device, "CUDA renderer");
   impl_ = std::make_unique<Impl>();
-  cudaDeviceProp p{};
-  VOLCAST_CUDA_CHECK(cudaGetDeviceProperties(&p, device));
-  DeviceInfo& d = impl_->info;
-  d.ordinal = device;
-  d.name = p.name;
-  d.computeMajor = p.major;
-  d.computeMinor = p.minor;
-  d.smCount = p.multiProcessorCount;
-  VOLCAST_CUDA_CHECK(cudaDeviceGetAttribute(&d.clockKHz, cudaDevAttrClockRate, device));
-  d.totalBytes = p.totalGlobalMem;
-  d.sharedPerBlock = p.sharedMemPerBlock;
-  d.sharedPerBlockOptin = p.sharedMemPerBlockOptin;
-  d.l2Bytes = size_t(p.l2CacheSize);
-  for (int i = 0; i < 3; ++i)
-    d.maxTexture3D[i] = p.maxTexture3D[i];
+  impl_->info = std::move(info);
   impl_->counters.resize(2);
 }
 
@@ -317,14 +335,7 @@ FrameResult FrameRenderer::render(const core::FrameParams& f, const core::Vec4* 
     throw Error(ErrorKind::Runtime, "CUDA renderer: the TF table needs at least 2 entries");
   }
   const core::TileGeometry& g = f.tiles;
-  const int threads = blockThreadsFor(g);
-  if (threads > kMaxBlockThreads) {
-    throw Error(ErrorKind::Usage, "CUDA renderer: tile " + std::to_string(g.tileWidth) + "x" +
-                                      std::to_string(g.tileHeight) + " with regions of k=" +
-                                      std::to_string(g.regionSize) + " needs " +
-                                      std::to_string(threads) + " threads per block; at most " +
-                                      std::to_string(kMaxBlockThreads) + " are supported");
-  }
+  const int threads = checkedBlockThreads(g);
   FrameResult result;
   const auto t0 = Clock::now();
   m.uploadTable(table, tableSize);

@@ -34,6 +34,10 @@ struct DeviceInfo {
   std::string describe() const;  // "NVIDIA H100 80GB HBM3 (sm_90, 132 SMs, 79.2 GiB)"
 };
 
+// Makes `device` current and reads what it offers; Error(Runtime) naming `what` when there is no
+// such device.
+DeviceInfo openDevice(int device, const char* what);
+
 // Throws Error(Runtime) when `bytesNeeded` (plus a reserve for frame buffers) does not fit in
 // `bytesFree`; the message names what, both sizes and the device. Pure: testable without a GPU.
 void requireDeviceMemory(uint64_t bytesNeeded, uint64_t bytesFree, uint64_t bytesTotal,

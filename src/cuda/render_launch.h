@@ -22,6 +22,9 @@ struct RenderLaunch {
   cudaStream_t stream = nullptr;
 };
 
+// The threads per block the frame's tiles need; Error(Usage) beyond kMaxBlockThreads.
+int checkedBlockThreads(const core::TileGeometry& g);
+
 // The fast path: the volume's 3D texture; the table from shared memory or its 1D texture.
 // tablePath Shared needs table.size <= kMaxSharedTableEntries and launch.layout sized for it.
 void launchTextureKernel(const core::FrameParams& f, TextureSampler sampler, TablePath tablePath,

@@ -215,14 +215,7 @@ void launchTiles(const LaunchSetup& s, UnitRange range, const uint32_t* begin,
 
 void checkFrame(const core::FrameParams& f) {
   const core::TileGeometry& g = f.tiles;
-  const int threads = blockThreadsFor(g);
-  if (threads > kMaxBlockThreads) {
-    throw Error(ErrorKind::Usage, "CUDA renderer: tile " + std::to_string(g.tileWidth) + "x" +
-                                      std::to_string(g.tileHeight) + " with regions of k=" +
-                                      std::to_string(g.regionSize) + " needs " +
-                                      std::to_string(threads) + " threads per block; at most " +
-                                      std::to_string(kMaxBlockThreads) + " are supported");
-  }
+  checkedBlockThreads(g);
   if (g.imageWidth < 1 || g.imageHeight < 1) {
     throw Error(ErrorKind::Usage, "CUDA renderer: empty image");
   }

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "api/cuda_backend.h"
+#include "api/cuda_device.h"
 #include "api/cuda_voxel_kind.h"
 #include "core/frame.h"
 #include "cpu/cpu_renderer.h"

@@ -10,11 +10,11 @@
 #include <cstring>
 #include <random>
 
-#include "accel/brick_host_renderer.h"
 #include "accel/minmax_octree.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
 #include "accel_test_scenes.h"
+#include "cpu/brick_host_renderer.h"
 #include "cpu/cpu_renderer.h"
 #include "model/frame_setup.h"
 #include "test_support.h"
@@ -49,12 +49,12 @@ Image renderInCore(const Scene& s, const core::WorklistView* wl = nullptr) {
   return img;
 }
 
-Image renderBricked(accel::HostBrickedRenderer& r, const Scene& s, accel::HostBrickedFrame* out,
+Image renderBricked(cpu::HostBrickedRenderer& r, const Scene& s, cpu::HostBrickedFrame* out,
                     const core::WorklistView* wl = nullptr) {
   const core::FrameParams f = makeFrameParams(*s.volume, s.camera, s.tf, s.options);
   const std::vector<core::Vec4> table = bakeTransferTable(s.tf, s.options);
   Image img(s.options.width, s.options.height);
-  const accel::HostBrickedFrame fr = r.render(f, table, wl, img.data());
+  const cpu::HostBrickedFrame fr = r.render(f, table, wl, img.data());
   if (out) *out = fr;
   return img;
 }
@@ -107,17 +107,17 @@ std::vector<Scene> scenesOf(const std::string& name, std::shared_ptr<Volume> v,
   return out;
 }
 
-uint32_t eighthOf(const accel::HostBrickedRenderer& r) {
+uint32_t eighthOf(const cpu::HostBrickedRenderer& r) {
   return std::max(1u, r.layout().brickCount() / 8);
 }
 
 void expectScenesIdentical(const std::string& name, std::shared_ptr<Volume> v,
                            const TransferFunction& tf, int brickSize, uint32_t seed) {
   int multiPass = 0;
-  accel::HostBrickedRenderer probe(v, brickSize, 1);
-  accel::HostBrickedRenderer r(v, brickSize, eighthOf(probe));
+  cpu::HostBrickedRenderer probe(v, brickSize, 1);
+  cpu::HostBrickedRenderer r(v, brickSize, eighthOf(probe));
   for (const Scene& s : scenesOf(name, v, tf, seed)) {
-    accel::HostBrickedFrame fr;
+    cpu::HostBrickedFrame fr;
     const Image bricked = renderBricked(r, s, &fr);
     expectIdentical(s, renderInCore(s), bricked);
     multiPass += fr.stats.multiPass ? 1 : 0;
@@ -144,9 +144,9 @@ TEST(OocHostRender, SparseVolumeBrickedEqualsInCoreAndSkipsEmptyBricks) {
   auto v = std::make_shared<Volume>(testing::sparseBlobs(48, 5, 21));
   const TransferFunction tf(
       {{0, 0, 0, 0, 0}, {0.15f, 0, 0, 0, 0}, {0.5f, 1, 0.6f, 0.2f, 0.3f}, {1, 1, 1, 1, 0.8f}});
-  accel::HostBrickedRenderer r(v, 8, 64);
+  cpu::HostBrickedRenderer r(v, 8, 64);
   Scene s = makeScene("sparse", v, Camera::orbit(*v, 20, 30), tf, 50, 40);
-  accel::HostBrickedFrame fr;
+  cpu::HostBrickedFrame fr;
   const Image img = renderBricked(r, s, &fr);
   expectIdentical(s, renderInCore(s), img);
   EXPECT_LT(fr.needs.tfVisible, r.layout().brickCount() / 2) << "the blobs leave bricks empty";
@@ -158,7 +158,7 @@ TEST(OocHostRender, WorkListsAndBricksTogetherGiveTheInCoreImage) {
   const TransferFunction tf = TransferFunction::preset("phantom");
   const accel::MinMaxOctree tree = accel::MinMaxOctree::build(*v);
   accel::WorklistBuilder builder(tree);
-  accel::HostBrickedRenderer r(v, 8, 16);
+  cpu::HostBrickedRenderer r(v, 8, 16);
   for (Scene s : scenesOf("wl", v, tf, 5)) {
     const core::FrameParams f = makeFrameParams(*s.volume, s.camera, s.tf, s.options);
     const std::vector<core::Vec4> table = bakeTransferTable(s.tf, s.options);
@@ -194,8 +194,8 @@ TEST(OocHostRender, ALinearRampAcrossBrickBordersRendersWithoutASeam) {
   s.options.mode = RenderMode::Mip;
   s.options.shading = false;
   s.options.background = {0, 0, 0, 1};
-  accel::HostBrickedRenderer r(v, 8, 6);  // 8 bricks along x, a pool of 6 of the 8*3*3
-  accel::HostBrickedFrame fr;
+  cpu::HostBrickedRenderer r(v, 8, 6);  // 8 bricks along x, a pool of 6 of the 8*3*3
+  cpu::HostBrickedFrame fr;
   const Image bricked = renderBricked(r, s, &fr);
   expectIdentical(s, renderInCore(s), bricked);
   EXPECT_TRUE(fr.stats.multiPass);
@@ -243,18 +243,18 @@ TEST(OocHostRender, AMovingCameraEvictsAndReloadsBricksAndStaysExact) {
   // The largest frame's need fits; the whole volume does not.
   uint32_t most = 0;
   {
-    accel::HostBrickedRenderer probe(v, 8, 512);
+    cpu::HostBrickedRenderer probe(v, 8, 512);
     for (const Scene& s : frames) {
-      accel::HostBrickedFrame fr;
+      cpu::HostBrickedFrame fr;
       renderBricked(probe, s, &fr);
       most = std::max(most, fr.stats.needed);
     }
     ASSERT_LT(most, probe.layout().brickCount() * 3 / 4) << "frames should see part of the volume";
   }
-  accel::HostBrickedRenderer r(v, 8, most + 4);
+  cpu::HostBrickedRenderer r(v, 8, most + 4);
   uint32_t uploadsAfterFirst = 0, evictions = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
-    accel::HostBrickedFrame fr;
+    cpu::HostBrickedFrame fr;
     const Image img = renderBricked(r, frames[i], &fr);
     expectIdentical(frames[i], renderInCore(frames[i]), img);
     EXPECT_FALSE(fr.stats.multiPass) << i;
@@ -273,7 +273,7 @@ TEST(OocHostRender, AMovingCameraEvictsAndReloadsBricksAndStaysExact) {
   EXPECT_GT(uploadsAfterFirst, 0u);
   EXPECT_GT(evictions, 0u);
   // The same frame again: everything resident, one pass, nothing uploaded.
-  accel::HostBrickedFrame again;
+  cpu::HostBrickedFrame again;
   renderBricked(r, frames.back(), &again);
   EXPECT_EQ(again.stats.uploaded, 0u);
   EXPECT_EQ(again.stats.cacheHits, again.stats.needed);
@@ -284,7 +284,7 @@ TEST(OocHostRender, PoolsOfOneAndTwoSlotsRenderCorrectlyInManyPasses) {
   auto v = std::make_shared<Volume>(testing::marschnerLobb(25, VoxelType::U8));
   const TransferFunction tf({{0, 0, 0, 0, 0}, {0.5f, 0.9f, 0.5f, 0.2f, 0.1f}, {1, 1, 1, 1, 0.4f}});
   for (const uint32_t slots : {1u, 2u}) {
-    accel::HostBrickedRenderer r(v, 8, slots);
+    cpu::HostBrickedRenderer r(v, 8, slots);
     for (Scene s : scenesOf("tiny" + std::to_string(slots), v, tf, 7)) {
       // Keep it short: every mode with two slots, a few scenes with one.
       if (slots != 2 &&
@@ -292,7 +292,7 @@ TEST(OocHostRender, PoolsOfOneAndTwoSlotsRenderCorrectlyInManyPasses) {
            s.name.find("ortho") != std::string::npos)) {
         continue;
       }
-      accel::HostBrickedFrame fr;
+      cpu::HostBrickedFrame fr;
       const Image img = renderBricked(r, s, &fr);
       expectIdentical(s, renderInCore(s), img);
       if (fr.stats.needed > slots) {
@@ -302,7 +302,7 @@ TEST(OocHostRender, PoolsOfOneAndTwoSlotsRenderCorrectlyInManyPasses) {
       }
     }
   }
-  EXPECT_THROW(accel::HostBrickedRenderer(v, 8, 0), Error);
+  EXPECT_THROW(cpu::HostBrickedRenderer(v, 8, 0), Error);
 }
 
 TEST(OocHostRender, OverlapOrNotTheImageIsTheSame) {
@@ -310,9 +310,9 @@ TEST(OocHostRender, OverlapOrNotTheImageIsTheSame) {
   const TransferFunction tf = TransferFunction::preset("phantom");
   accel::BrickSchedulerOptions serial;
   serial.overlap = false;
-  accel::HostBrickedRenderer a(v, 8, 20), b(v, 8, 20, serial);
+  cpu::HostBrickedRenderer a(v, 8, 20), b(v, 8, 20, serial);
   for (const Scene& s : scenesOf("overlap", v, tf, 9)) {
-    accel::HostBrickedFrame fa, fb;
+    cpu::HostBrickedFrame fa, fb;
     EXPECT_TRUE(identical(renderBricked(a, s, &fa), renderBricked(b, s, &fb))) << s.name;
     if (fa.stats.multiPass) {
       EXPECT_GE(fa.stats.chunks, fb.stats.chunks) << s.name;
@@ -323,9 +323,9 @@ TEST(OocHostRender, OverlapOrNotTheImageIsTheSame) {
 TEST(OocHostRender, OpaqueFrontStopsTheFrameBeforeTheLastChunk) {
   auto v = std::make_shared<Volume>(testing::constantBox({40, 40, 40}, VoxelType::U8, 200));
   const TransferFunction tf({{0, 1, 1, 1, 1}, {1, 1, 1, 1, 1}}, std::pair<float, float>{0, 255});
-  accel::HostBrickedRenderer r(v, 8, 24);
+  cpu::HostBrickedRenderer r(v, 8, 24);
   Scene s = makeScene("opaque", v, Camera::orbit(*v, 30, 20), tf, 40, 40);
-  accel::HostBrickedFrame fr;
+  cpu::HostBrickedFrame fr;
   const Image img = renderBricked(r, s, &fr);
   expectIdentical(s, renderInCore(s), img);
   EXPECT_TRUE(fr.stats.multiPass);
@@ -335,12 +335,12 @@ TEST(OocHostRender, OpaqueFrontStopsTheFrameBeforeTheLastChunk) {
 
 TEST(OocHostRender, IsosurfacesWidenTheApron) {
   auto v = std::make_shared<Volume>(testing::marschnerLobb(30, VoxelType::F32));
-  accel::HostBrickedRenderer r(v, 8, 10, {}, 0, 1);
+  cpu::HostBrickedRenderer r(v, 8, 10, {}, 0, 1);
   Scene s =
       makeScene("apron", v, Camera::orbit(*v, 10, 40), TransferFunction::preset("phantom"), 40, 30);
   s.options.mode = RenderMode::Iso;
   s.options.isoValue = 0.5f;
-  accel::HostBrickedFrame fr;
+  cpu::HostBrickedFrame fr;
   expectIdentical(s, renderInCore(s), renderBricked(r, s, &fr));
   EXPECT_TRUE(fr.apronGrown);
   EXPECT_EQ(fr.apron, 2);
@@ -360,7 +360,7 @@ TEST(OocHostRender, CleanUpPassesServeBricksThePlanMissed) {
   const core::BrickLayout l = core::makeBrickLayout({32, 32, 32}, 3, 1);
   const accel::MinMaxOctree tree = accel::MinMaxOctree::build(*v, 8);
   const accel::BrickRanges ranges = accel::BrickRanges::fromOctree(tree, l);
-  accel::HostBrickTarget target(*v, l, 5, ranges.constants);
+  cpu::HostBrickTarget target(*v, l, 5, ranges.constants);
   accel::BrickScheduler sched(5, l.brickCount());
   accel::BrickNeeds needs;
   needs.baseEntries.assign(l.brickCount(), core::kBrickMissing);

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "accel/brick_host_renderer.h"
+#include "cpu/brick_host_renderer.h"
 #include "cpu/cpu_renderer.h"
 #include "model/frame_setup.h"
 #include "test_support.h"
@@ -145,7 +145,7 @@ TEST(OocMapped, AMappedVolumeRendersAsTheLoadedOneBrickedOrNot) {
   const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
   Image a(40, 36), b(40, 36);
   cpu::renderFrame(*loaded, f, table.data(), int(table.size()), nullptr, a.data(), 0);
-  accel::HostBrickedRenderer r(mapped, 8, 20);
+  cpu::HostBrickedRenderer r(mapped, 8, 20);
   r.render(f, table, nullptr, b.data());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.floatCount() * sizeof(float)), 0);
 }

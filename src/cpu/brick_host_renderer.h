@@ -17,20 +17,21 @@
 #include "core/frame.h"
 #include "volcast/volume.h"
 
-namespace volcast::accel {
+namespace volcast::cpu {
 
 // Executes passes on the host. upload() packs bricks from the volume into the pool at once;
 // launchPass() renders the pass at once; finishPass() returns what it left.
-class HostBrickTarget final : public BrickPassTarget {
+class HostBrickTarget final : public accel::BrickPassTarget {
  public:
   HostBrickTarget(const Volume& volume, const core::BrickLayout& layout, uint32_t slots,
                   const std::vector<float>& constants, int threads = 0);
 
   void beginFrame(const core::FrameParams& frame, const core::Vec4* table, int tableSize,
                   const core::WorklistView* worklist);
-  void upload(uint64_t ticket, std::span<const BrickUpload> bricks, uint64_t afterPass) override;
+  void upload(uint64_t ticket, std::span<const accel::BrickUpload> bricks,
+              uint64_t afterPass) override;
   void launchPass(uint64_t ticket, std::span<const uint32_t> entries) override;
-  PassOutcome finishPass(uint64_t ticket) override;
+  accel::PassOutcome finishPass(uint64_t ticket) override;
   // The frame's image (width x height x 4 floats); every pixel is written by then.
   void endFrame(float* rgba) const;
 
@@ -56,14 +57,14 @@ class HostBrickTarget final : public BrickPassTarget {
   std::vector<float> image_;
   std::vector<uint8_t> requested_;
   bool firstPass_ = true;
-  PassOutcome last_;
+  accel::PassOutcome last_;
   uint64_t samples_ = 0;
   uint64_t uploadedBricks_ = 0;
 };
 
 struct HostBrickedFrame {
-  BrickFrameStats stats;
-  BrickNeeds needs;
+  accel::BrickFrameStats stats;
+  accel::BrickNeeds needs;
   uint64_t samples = 0;
   int apron = 0;
   bool apronGrown = false;  // the pool was rebuilt with a wider apron for this frame
@@ -74,29 +75,26 @@ struct HostBrickedFrame {
 class HostBrickedRenderer {
  public:
   HostBrickedRenderer(std::shared_ptr<const Volume> volume, int brickSize, uint32_t slots,
-                      BrickSchedulerOptions options = {}, int threads = 0, int apron = 1);
+                      accel::BrickSchedulerOptions options = {}, int threads = 0, int apron = 1);
 
   // table: the frame's baked TF; worklist: null for no skipping. rgba: width x height x 4.
   HostBrickedFrame render(const core::FrameParams& frame, const std::vector<core::Vec4>& table,
                           const core::WorklistView* worklist, float* rgba);
 
   const core::BrickLayout& layout() const noexcept { return layout_; }
-  const BrickScheduler& scheduler() const noexcept { return scheduler_; }
-  const BrickRanges& ranges() const noexcept { return ranges_; }
+  const accel::BrickScheduler& scheduler() const noexcept { return scheduler_; }
+  const accel::BrickRanges& ranges() const noexcept { return ranges_; }
 
  private:
   std::shared_ptr<const Volume> volume_;
   core::BrickLayout layout_;
   uint32_t slots_;
   int threads_;
-  BrickSchedulerOptions options_;
-  MinMaxOctree octree_;
-  BrickRanges ranges_;
+  accel::BrickSchedulerOptions options_;
+  accel::MinMaxOctree octree_;
+  accel::BrickRanges ranges_;
   std::unique_ptr<HostBrickTarget> target_;
-  BrickScheduler scheduler_;
+  accel::BrickScheduler scheduler_;
 };
 
-// log2 of a brick size, or -1 when it is not a power of two in 2..1024.
-int brickShiftOf(int brickSize) noexcept;
-
-}  // namespace volcast::accel
+}  // namespace volcast::cpu

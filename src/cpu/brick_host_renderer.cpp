@@ -1,4 +1,4 @@
-#include "accel/brick_host_renderer.h"
+#include "cpu/brick_host_renderer.h"
 
 #include <omp.h>
 
@@ -10,14 +10,9 @@
 #include "core/brick_pack.h"
 #include "volcast/error.h"
 
-namespace volcast::accel {
+namespace volcast::cpu {
 
-int brickShiftOf(int brickSize) noexcept {
-  for (int s = 1; s <= 10; ++s) {
-    if (brickSize == (1 << s)) return s;
-  }
-  return -1;
-}
+using namespace accel;  // the bricked path's plan, scheduler and octree
 
 HostBrickTarget::HostBrickTarget(const Volume& volume, const core::BrickLayout& layout,
                                  uint32_t slots, const std::vector<float>& constants, int threads)
@@ -196,4 +191,4 @@ HostBrickedFrame HostBrickedRenderer::render(const core::FrameParams& frame,
   return out;
 }
 
-}  // namespace volcast::accel
+}  // namespace volcast::cpu
