@@ -114,7 +114,11 @@ TransferFunction TransferFunction::fromJson(const std::string& text, const std::
                    p[4].get<float>()});
   }
   validatePoints(pts, window, source);
-  std::string name = j.value("name", std::string("custom"));
+  std::string name = "custom";  // absent or null; anything else but a string is refused
+  if (j.contains("name") && !j["name"].is_null()) {
+    if (!j["name"].is_string()) throwBadInput(source, "name", "a string", j["name"].dump());
+    name = j["name"].get<std::string>();
+  }
   TransferFunction tf;
   tf.points_ = std::move(pts);
   tf.window = window;

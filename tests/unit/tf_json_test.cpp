@@ -152,6 +152,9 @@ TEST(TfJson, MalformedDocumentsAreRefusedWithClearMessages) {
       {R"({"points": [[0,0,0,0,NaN]]})", {"src.json", "valid JSON"}},
       {R"({"points": [[0,0,0,0,0])", {"src.json", "valid JSON"}},
       {R"({"points": [[0,0,0,0,1e999]]})", {"src.json"}},
+      // found by fuzz_tf (nlohmann's type_error escaped as exit 3)
+      {R"({"points": [[0.5,0,0,0,0]], "name": 5})", {"src.json", "name", "a string", "5"}},
+      {R"({"points": [[0.5,0,0,0,0]], "name": ["x"]})", {"name", "a string", "[\"x\"]"}},
   };
   for (const Malformed& c : cases) {
     try {
@@ -165,6 +168,11 @@ TEST(TfJson, MalformedDocumentsAreRefusedWithClearMessages) {
       }
     }
   }
+}
+
+TEST(TfJson, ANullNameIsTheDefault) {
+  const auto tf = TransferFunction::fromJson(R"({"points": [[0.5,0,0,0,0]], "name": null})", "s");
+  EXPECT_EQ(tf.name(), "custom");
 }
 
 TEST(TfJson, NonFiniteValuesInCodeAreRefused) {

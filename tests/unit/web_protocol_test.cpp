@@ -104,6 +104,8 @@ TEST(WebProtocol, RefusesBadMessagesNamingTheField) {
       {R"({"type": "update", "tf": {"points": [[0, 0, 0, 0, 2]]}})", "points[0]"},
       {R"({"type": "update", "tf": {"window": [5, 5], "points": [[0, 0, 0, 0, 0]]}})", "window"},
       {R"({"type": "update", "tf": {"points": "many"}})", "points"},
+      // a library type_error once escaped here and past the session's handler (fuzz_tf)
+      {R"({"type": "update", "tf": {"name": 5, "points": [[0.5, 0, 0, 0, 0]]}})", "name"},
   };
   for (const auto& [text, field] : cases) {
     const std::string why = refusal(text);
