@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "sanitizer_build.h"
 #include "unit/io_test_util.h"
 
 namespace volcast::harden {
@@ -38,13 +39,7 @@ struct Run {
   bool timedOut = false;
 };
 
-// Under AddressSanitizer (the sanitize preset builds the CLI and the tests alike) the address
-// space cannot be limited (ASan reserves terabytes of shadow) and memory use is higher.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+using testing::kSanitized;
 
 // A peak-memory budget for the child: kb, or three times that under ASan.
 constexpr long memoryBudgetKb(long kb) {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "sanitizer_build.h"
 #include "volcast/renderer.h"
 #include "volcast_testing/procedural.h"
 
@@ -20,14 +21,9 @@ long residentKiB() {
   return -1;
 }
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan's quarantine keeps freed memory resident
-#else
-constexpr bool kSanitized = false;
-#endif
-
 TEST(CpuFastPathMemory, ThousandsOfFramesOnTwoThreadsKeepTheProcessFlat) {
-  if (kSanitized) GTEST_SKIP() << "RSS is not a measure of leaks under ASan (LSan checks those)";
+  if (testing::kSanitized)
+    GTEST_SKIP() << "RSS is not a measure of leaks under ASan (LSan checks those)";
   auto volume = std::make_shared<Volume>(testing::sparseBlobs(24, 6, 7));
   auto r = Renderer::create(Backend::Cpu);
   r->setVolume(volume);
