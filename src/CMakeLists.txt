@@ -33,7 +33,17 @@ target_link_libraries(volcast_cpu PUBLIC volcast_model volcast_core volcast_acce
                       PRIVATE OpenMP::OpenMP_CXX TBB::tbb volcast_warnings)
 target_compile_options(volcast_cpu PRIVATE -ffp-contract=off)
 # SSSE3-only CPUs (no SSE4.1) take the portable emulation; one target less to compile.
-target_compile_definitions(volcast_cpu PRIVATE HWY_DISABLED_TARGETS=HWY_SSSE3)
+# Under ASan + UBSan each target's instantiation of the packet march is slow to build; keep the
+# portable emulation and AVX2 (the CI machine's best) so both kinds of code stay checked there.
+# At -O1 -g1 (ASan's own advice; line tables are enough for its reports) packet_march.cpp builds
+# in 258 s of CPU instead of about 950 s at -O2 -g (measured on the 2-core machine, two targets).
+if(VOLCAST_SANITIZE)
+  target_compile_definitions(volcast_cpu PRIVATE HWY_DISABLED_TARGETS=HWY_SSSE3|HWY_SSE4|HWY_AVX3)
+  set_source_files_properties(cpu/packet_march.cpp cpu/packet_rays.cpp
+                              PROPERTIES COMPILE_OPTIONS "-O1;-g1")
+else()
+  target_compile_definitions(volcast_cpu PRIVATE HWY_DISABLED_TARGETS=HWY_SSSE3)
+endif()
 
 # cuda: the only folder that includes CUDA headers. Built when nvcc was found (VOLCAST_HAVE_CUDA)
 # and the folder has sources; until then a CUDA machine still builds the CPU product.
