@@ -1,5 +1,5 @@
 // bench_cpu_stream_stage1: the CPU side of the pipeline's balance, on any machine (no GPU): the
-// streaming scheduler (src/cuda/pipeline_scheduler.h) with 1..T workers filling units of the
+// streaming scheduler (src/stream/pipeline_scheduler.h) with 1..T workers filling units of the
 // automatic size (planned for an H100's 132 SMs) into a ring, consumed by a GPU that takes no
 // time. Work-list regions/s and traversals/s per worker count, per dataset and mode: what the
 // GPU's stage 2 must not outrun (compare with `volcast bench`'s balance table on the GPU host).
@@ -23,9 +23,9 @@
 #include "accel/minmax_octree.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
-#include "cuda/pipeline_plan.h"
-#include "cuda/pipeline_scheduler.h"
 #include "model/frame_setup.h"
+#include "stream/pipeline_plan.h"
+#include "stream/pipeline_scheduler.h"
 #include "volcast/io.h"
 #include "volcast_testing/procedural.h"
 
@@ -147,12 +147,12 @@ int run(int argc, char** argv) {
     for (EssMode mode : {EssMode::Conservative, EssMode::Corners}) {
       for (int t : threads) {
         if (t < 1) continue;
-        cuda::PlanInput in;
+        stream::PlanInput in;
         in.tileCount = f.tiles.tileCount();
         in.smCount = 132;
         in.hardwareThreads = t;
         in.requestedWorkers = t;
-        const cuda::PipelinePlan plan = cuda::planPipeline(in);
+        const stream::PipelinePlan plan = stream::planPipeline(in);
         std::vector<std::unique_ptr<accel::WorklistBuilder>> builders;
         std::vector<accel::Worklist> lists(static_cast<size_t>(plan.workers));
         std::vector<uint64_t> rays(static_cast<size_t>(plan.workers)),
@@ -163,7 +163,7 @@ int run(int argc, char** argv) {
         accel::WorklistBuildOptions wo;
         wo.mode = mode;
         wo.threads = 1;
-        cuda::UnitScheduler sched(plan.workers);
+        stream::UnitScheduler sched(plan.workers);
         std::vector<double> ms, cpu;
         for (int frame = 0; frame < frames + 1; ++frame) {
           std::fill(rays.begin(), rays.end(), 0);
@@ -173,7 +173,7 @@ int run(int argc, char** argv) {
           sched.run(
               plan.units, plan.ringSlots,
               [&](int w, int u, int) {
-                const cuda::UnitRange r = cuda::unitRange(u, in.tileCount, plan.unitTiles);
+                const stream::UnitRange r = stream::unitRange(u, in.tileCount, plan.unitTiles);
                 const double c0 = threadCpuMs();
                 const accel::WorklistBuildStats st = builders[size_t(w)]->build(
                     f, ranges, r.tileBegin, r.tileEnd, wo, lists[size_t(w)]);

@@ -14,9 +14,9 @@
 #include "accel/worklist_builder.h"
 #include "api/cuda_voxel_kind.h"
 #include "cuda/gpu_worklist_builder.h"
-#include "cuda/pipeline_plan.h"
 #include "cuda/streaming_renderer.h"
 #include "model/frame_setup.h"
+#include "stream/pipeline_plan.h"
 #include "volcast/error.h"
 
 namespace volcast {
@@ -140,8 +140,8 @@ class CudaPipelineRenderer final : public Renderer {
     gpuOctreeReady_ = true;
   }
 
-  cuda::PlanInput planInput(const RenderOptions& o, int tiles) const {
-    cuda::PlanInput in;
+  stream::PlanInput planInput(const RenderOptions& o, int tiles) const {
+    stream::PlanInput in;
     in.tileCount = tiles;
     in.smCount = gpu_.device().smCount;
     in.hardwareThreads = int(std::max(1u, std::thread::hardware_concurrency()));
@@ -161,8 +161,8 @@ class CudaPipelineRenderer final : public Renderer {
     const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
     core::FrameParams frame = makeFrameParams(*volume_, camera, tf, o);
     const accel::OpacityRangeTable& ranges = rangesFor(table, frame.march);
-    const cuda::PlanInput probe = planInput(o, frame.tiles.tileCount());
-    const int workers = cuda::planPipeline(probe).workers;
+    const stream::PlanInput probe = planInput(o, frame.tiles.tileCount());
+    const int workers = stream::planPipeline(probe).workers;
 
     // Where stage 1 runs.
     bool onGpu = false;
@@ -174,7 +174,7 @@ class CudaPipelineRenderer final : public Renderer {
         onGpu = true;
         break;
       case EssPlacement::Auto:
-        onGpu = cuda::chooseStage1Site(probe, workers) == cuda::Stage1Site::Gpu;
+        onGpu = stream::chooseStage1Site(probe, workers) == stream::Stage1Site::Gpu;
         break;
     }
     if (onGpu && !cuda::GpuWorklistBuilder::supports(octree_.levelCount())) {
@@ -192,7 +192,7 @@ class CudaPipelineRenderer final : public Renderer {
       const int k0 = o.regionSize;
       const double cpu = rates_.cpuPerWorker * workers / double(k0 * k0);  // regions per ms
       const double gpu = rates_.gpuStage2 / double(k0 * k0);
-      const int k = cuda::chooseRegionSize(k0, std::max(k0, 16), cpu, gpu);
+      const int k = stream::chooseRegionSize(k0, std::max(k0, 16), cpu, gpu);
       if (k != k0) {
         o.regionSize = k;
         o.tileHeight = std::max(o.tileHeight, k);
@@ -229,8 +229,8 @@ class CudaPipelineRenderer final : public Renderer {
                                   cap, reuse, image.data());
       st.streaming.schedule = "gpu-stage1";
     } else {
-      cuda::PlanInput in = planInput(o, frame.tiles.tileCount());
-      const cuda::PipelinePlan plan = cuda::planPipeline(in);
+      stream::PlanInput in = planInput(o, frame.tiles.tileCount());
+      const stream::PipelinePlan plan = stream::planPipeline(in);
       const std::vector<int> how{int(o.ess), cap, 0, plan.unitTiles};
       std::vector<unsigned char> key = listKey(frame, table, how);
       const bool reuse = o.streaming.reuseWorklists && key == lastKey_;

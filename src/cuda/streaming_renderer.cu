@@ -10,11 +10,19 @@
 #include <string>
 
 #include "cuda/device_buffer.h"
-#include "cuda/pipeline_scheduler.h"
 #include "cuda/render_launch.h"
+#include "stream/overlap.h"
+#include "stream/pipeline_scheduler.h"
 #include "volcast/error.h"
 
 namespace volcast::cuda {
+
+using stream::Interval;
+using stream::OverlapSummary;
+using stream::summarizeOverlap;
+using stream::unitCount;
+using stream::unitRange;
+using stream::UnitScheduler;
 
 namespace {
 

@@ -18,9 +18,12 @@
 #include "core/worklist.h"
 #include "cuda/cuda_renderer.h"
 #include "cuda/gpu_worklist_builder.h"
-#include "cuda/pipeline_plan.h"
+#include "stream/pipeline_plan.h"
 
 namespace volcast::cuda {
+
+using stream::PipelinePlan;
+using stream::UnitRange;
 
 // A ring slot as stage 1 sees it: pinned host arrays sized for one unit.
 struct UnitSlot {

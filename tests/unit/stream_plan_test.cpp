@@ -1,14 +1,16 @@
-// The streaming pipeline's arithmetic (src/cuda/pipeline_plan.h, free of CUDA): units cover
+// The streaming pipeline's arithmetic (src/stream/pipeline_plan.h and
+// overlap.h, free of CUDA): units cover
 // every tile exactly once, the automatic plan respects its bounds, the stage-1 site and k
 // choices follow the rates, and the overlap statistics equal a brute-force measurement.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "cuda/pipeline_plan.h"
+#include "stream/overlap.h"
+#include "stream/pipeline_plan.h"
 #include "test_seed.h"
 
-namespace volcast::cuda {
+namespace volcast::stream {
 namespace {
 
 TEST(StreamPlan, UnitsCoverEveryTileOnceIncludingAShortLastUnit) {
@@ -137,4 +139,4 @@ TEST(StreamPlan, OverlapStatisticsMatchABruteForceTimeline) {
 }
 
 }  // namespace
-}  // namespace volcast::cuda
+}  // namespace volcast::stream

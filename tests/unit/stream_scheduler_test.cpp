@@ -1,4 +1,4 @@
-// The pipeline's producer side (src/cuda/pipeline_scheduler.h) with the real stage-1 builder:
+// The pipeline's producer side (src/stream/pipeline_scheduler.h) with the real stage-1 builder:
 // workers fill units into a ring of slots; an asynchronous "device" thread reads each slot some
 // time after the consumer queued it (like a cudaMemcpyAsync) and marks it read (like the slot's
 // event). If the ring ever handed a slot to a worker before the device had read it, the
@@ -19,13 +19,13 @@
 #include "accel/minmax_octree.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
-#include "cuda/pipeline_plan.h"
-#include "cuda/pipeline_scheduler.h"
 #include "model/frame_setup.h"
+#include "stream/pipeline_plan.h"
+#include "stream/pipeline_scheduler.h"
 #include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
-namespace volcast::cuda {
+namespace volcast::stream {
 namespace {
 
 struct TestSlot {
@@ -248,4 +248,4 @@ TEST(StreamScheduler, AFailingBuildIsRethrownAndTheSchedulerStaysUsable) {
 }
 
 }  // namespace
-}  // namespace volcast::cuda
+}  // namespace volcast::stream

@@ -1,14 +1,11 @@
 // The streaming pipeline's arithmetic, free of CUDA (the CPU tests check it): how a frame's
 // tiles are cut into units, the automatic choice of unit size, stage-1 threads, k and where
-// stage 1 runs, and the interval algebra behind the per-frame statistics.
+// stage 1 runs. The interval algebra behind the per-frame statistics is overlap.h.
 #pragma once
 
 #include <algorithm>
-#include <cmath>
-#include <utility>
-#include <vector>
 
-namespace volcast::cuda {
+namespace volcast::stream {
 
 // ---------------------------------------------------------------------------------------------
 // Units: consecutive tile ranges of unitTiles tiles; the last one may be shorter.
@@ -121,70 +118,4 @@ inline int chooseRegionSize(int k0, int maxK, double cpuRegionsPerMsAtK0,
   return k;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Interval algebra of the statistics (milliseconds on the frame's clock).
-
-using Interval = std::pair<double, double>;  // [first, second], empty when second <= first
-
-// Sorted, disjoint union.
-inline std::vector<Interval> unionOf(std::vector<Interval> v) {
-  v.erase(
-      std::remove_if(v.begin(), v.end(), [](const Interval& i) { return !(i.second > i.first); }),
-      v.end());
-  std::sort(v.begin(), v.end());
-  std::vector<Interval> out;
-  for (const Interval& i : v) {
-    if (!out.empty() && i.first <= out.back().second) {
-      out.back().second = std::max(out.back().second, i.second);
-    } else {
-      out.push_back(i);
-    }
-  }
-  return out;
-}
-
-inline double lengthOf(const std::vector<Interval>& disjoint) {
-  double s = 0;
-  for (const Interval& i : disjoint)
-    s += i.second - i.first;
-  return s;
-}
-
-// |A ∩ B| of two sorted, disjoint unions.
-inline double intersectionLength(const std::vector<Interval>& a, const std::vector<Interval>& b) {
-  double s = 0;
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    const double lo = std::max(a[i].first, b[j].first), hi = std::min(a[i].second, b[j].second);
-    if (hi > lo) s += hi - lo;
-    if (a[i].second < b[j].second) {
-      ++i;
-    } else {
-      ++j;
-    }
-  }
-  return s;
-}
-
-struct OverlapSummary {
-  double stage1Ms = 0;   // |union of stage-1 intervals|
-  double stage2Ms = 0;   // |union of kernel intervals|: GPU busy
-  double gpuWaitMs = 0;  // [frameStart, last kernel end] not busy
-  double overlapFraction = 0;
-};
-
-// stage1: build intervals; stage2: kernel intervals; frameStart: when the GPU could first have
-// worked (the frame's start event).
-inline OverlapSummary summarizeOverlap(const std::vector<Interval>& stage1,
-                                       const std::vector<Interval>& stage2, double frameStart) {
-  OverlapSummary s;
-  const std::vector<Interval> a = unionOf(stage1), b = unionOf(stage2);
-  s.stage1Ms = lengthOf(a);
-  s.stage2Ms = lengthOf(b);
-  if (!b.empty()) s.gpuWaitMs = std::max(0.0, (b.back().second - frameStart) - s.stage2Ms);
-  const double shorter = std::min(s.stage1Ms, s.stage2Ms);
-  s.overlapFraction = shorter > 0 ? std::clamp(intersectionLength(a, b) / shorter, 0.0, 1.0) : 0.0;
-  return s;
-}
-
-}  // namespace volcast::cuda
+}  // namespace volcast::stream

@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-namespace volcast::cuda {
+namespace volcast::stream {
 
 class UnitScheduler {
  public:
@@ -166,4 +166,4 @@ class UnitScheduler {
   bool abort_ = false;
 };
 
-}  // namespace volcast::cuda
+}  // namespace volcast::stream
