@@ -1,4 +1,5 @@
-# Layering (enforced by target links): core <- model, accel, cpu, io <- api; cuda <- core only.
+# Layering (enforced by target links): core <- model, accel, cpu, io, stream <- api; cuda <- core
+# only (it sees stream's and accel's header-only parts).
 
 # core: header-only, host + device.
 add_library(volcast_core INTERFACE)
@@ -35,6 +36,13 @@ target_compile_options(volcast_cpu PRIVATE -ffp-contract=off)
 # SSSE3-only CPUs (no SSE4.1) take the portable emulation; one target less to compile.
 target_compile_definitions(volcast_cpu PRIVATE HWY_DISABLED_TARGETS=HWY_SSSE3)
 
+# stream: the streaming pipeline's plan, unit scheduler and frame loop, free of CUDA, behind the
+# device interface of stream/stream_device.h (header-only: src/cuda implements it).
+file(GLOB VOLCAST_STREAM_SOURCES CONFIGURE_DEPENDS stream/*.cpp)
+add_library(volcast_stream STATIC ${VOLCAST_STREAM_SOURCES})
+target_include_directories(volcast_stream PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(volcast_stream PUBLIC volcast_core Threads::Threads PRIVATE volcast_warnings)
+
 # cuda: the only folder that includes CUDA headers. Built when nvcc was found (VOLCAST_HAVE_CUDA)
 # and the folder has sources; until then a CUDA machine still builds the CPU product.
 set(VOLCAST_WITH_CUDA OFF)
@@ -63,7 +71,8 @@ if(NOT VOLCAST_WITH_CUDA)
 endif()
 add_library(volcast_api STATIC ${VOLCAST_API_SOURCES})
 target_link_libraries(volcast_api PUBLIC volcast_model volcast_io
-                      PRIVATE volcast_cpu volcast_accel OpenMP::OpenMP_CXX volcast_warnings)
+                      PRIVATE volcast_cpu volcast_accel volcast_stream OpenMP::OpenMP_CXX
+                      volcast_warnings)
 if(VOLCAST_WITH_CUDA)
   target_link_libraries(volcast_api PRIVATE volcast_cuda)
   target_compile_definitions(volcast_api PRIVATE VOLCAST_WITH_CUDA=1)

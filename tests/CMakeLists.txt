@@ -10,7 +10,8 @@ if(TARGET volcast_web_core)
   target_link_libraries(volcast_tests PRIVATE volcast_web_core volcast_turbojpeg
                         nlohmann_json::nlohmann_json)
 endif()
-target_link_libraries(volcast_tests PRIVATE volcast::volcast volcast_cpu volcast_accel volcast_testing
+target_link_libraries(volcast_tests PRIVATE volcast::volcast volcast_cpu volcast_accel volcast_stream
+                      volcast_testing
                       GTest::gtest_main OpenMP::OpenMP_CXX volcast_warnings)
 target_include_directories(volcast_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(volcast_tests PRIVATE

@@ -13,9 +13,11 @@
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
 #include "api/cuda_voxel_kind.h"
+#include "api/unit_list_builders.h"
 #include "cuda/gpu_worklist_builder.h"
 #include "cuda/streaming_renderer.h"
 #include "model/frame_setup.h"
+#include "stream/frame_loop.h"
 #include "stream/pipeline_plan.h"
 #include "volcast/error.h"
 
@@ -67,6 +69,7 @@ class CudaPipelineRenderer final : public Renderer {
     gpuOctreeReady_ = false;
     ranges_.invalidate();
     lastKey_.clear();
+    loop_.invalidate();
     stream_.invalidate();
   }
 
@@ -214,7 +217,7 @@ class CudaPipelineRenderer final : public Renderer {
     }
 
     const bool serial = o.streaming.schedule == StreamSchedule::Serial;
-    cuda::StreamFrameResult r;
+    stream::StreamFrameResult r;
     if (onGpu) {
       ensureGpuOctree();
       const std::vector<int> how{int(o.ess), cap, 1};
@@ -236,45 +239,28 @@ class CudaPipelineRenderer final : public Renderer {
       const bool reuse = o.streaming.reuseWorklists && key == lastKey_;
       lastKey_ = std::move(key);
       // One builder per worker (not reentrant); they read octree_, which setVolume refills.
-      while (int(builders_.size()) < plan.workers) {
-        builders_.push_back(std::make_unique<accel::WorklistBuilder>(octree_));
-        lists_.emplace_back();
-      }
+      builders_.ensure(plan.workers, octree_);
       accel::WorklistBuildOptions wo;
       wo.mode = o.ess;
       wo.maxSegmentsPerRegion = cap;
       wo.threads = 1;  // one worker per unit; the workers are the parallelism
-      const cuda::UnitBuildFn build = [&](int w, cuda::UnitRange range,
-                                          const cuda::UnitSlot& slot) {
-        accel::Worklist& list = lists_[size_t(w)];
-        const accel::WorklistBuildStats bs =
-            builders_[size_t(w)]->build(frame, ranges, range.tileBegin, range.tileEnd, wo, list);
-        if (list.regionBegin.size() > slot.regionCapacity ||
-            list.segments.size() > slot.segmentCapacity) {
-          throw Error(ErrorKind::Runtime, "streaming: a unit's lists exceed its ring slot");
-        }
-        std::memcpy(slot.regionBegin, list.regionBegin.data(),
-                    list.regionBegin.size() * sizeof(uint32_t));
-        if (!list.segments.empty()) {
-          std::memcpy(slot.segments, list.segments.data(),
-                      list.segments.size() * sizeof(core::RaySegment));
-        }
-        cuda::UnitFill fill;
-        fill.segments = list.segments.size();
-        fill.rays = bs.rays;
-        fill.insideLength = bs.insideLength;
-        fill.listedLength = bs.listedLength;
-        return fill;
-      };
-      r = stream_.renderCpuStage1(frame, table.data(), int(table.size()), kernel_, plan, cap, build,
-                                  serial, reuse, image.data());
+      stream::FrameLoopInput li;
+      li.plan = plan;
+      li.tileCount = frame.tiles.tileCount();
+      li.regionsPerTile = frame.tiles.regionsPerTile();
+      li.maxSegmentsPerRegion = cap;
+      li.serial = serial;
+      li.reuse = reuse;
+      li.rgba = image.data();
+      stream_.prepareFrame(frame, table.data(), int(table.size()), kernel_);
+      r = loop_.run(stream_, li, builders_.forFrame(frame, ranges, wo));
       st.streaming.schedule = std::string(toString(o.streaming.schedule));
     }
     updateRates(r, frame, onGpu);
     fillStats(r, frame, st);
   }
 
-  void updateRates(const cuda::StreamFrameResult& r, const core::FrameParams& f, bool onGpu) {
+  void updateRates(const stream::StreamFrameResult& r, const core::FrameParams& f, bool onGpu) {
     if (r.reused) return;
     const double pixels = double(f.tiles.imageWidth) * double(f.tiles.imageHeight);
     if (r.stage2Ms > 0) rates_.gpuStage2 = pixels / r.stage2Ms;
@@ -285,7 +271,7 @@ class CudaPipelineRenderer final : public Renderer {
     }
   }
 
-  static void fillStats(const cuda::StreamFrameResult& r, const core::FrameParams& f,
+  static void fillStats(const stream::StreamFrameResult& r, const core::FrameParams& f,
                         RenderStats& st) {
     StreamingStats& s = st.streaming;
     s.reused = r.reused;
@@ -306,7 +292,7 @@ class CudaPipelineRenderer final : public Renderer {
     s.regions = r.regions;
     s.segments = r.segments;
     s.timeline.clear();
-    for (const cuda::UnitRecord& u : r.units) {
+    for (const stream::UnitRecord& u : r.units) {
       UnitTiming t;
       t.unit = u.unit;
       t.tileBegin = u.range.tileBegin;
@@ -338,8 +324,8 @@ class CudaPipelineRenderer final : public Renderer {
   std::shared_ptr<const Volume> volume_;
   accel::MinMaxOctree octree_;
   accel::OpacityRangeCache ranges_;
-  std::vector<std::unique_ptr<accel::WorklistBuilder>> builders_;
-  std::vector<accel::Worklist> lists_;
+  stream::FrameLoop loop_;
+  UnitListBuilders builders_;
   std::vector<unsigned char> lastKey_;
   MeasuredRates rates_;
 };
