@@ -1,4 +1,5 @@
-// The Renderer backed by the CPU reference renderer.
+// The CPU backend's Renderer: the frame conductor with the CPU's tiles as its stage 2 (the
+// reference renderer or the fast path).
 #pragma once
 
 #include "volcast/renderer.h"
@@ -7,5 +8,7 @@ namespace volcast {
 
 std::unique_ptr<Renderer> makeCpuRenderer();
 std::string cpuModelName();
+// Error(Usage) naming the volume when its voxels are in device memory.
+void requireHostVoxels(const Volume& volume);
 
 }  // namespace volcast

@@ -2,23 +2,17 @@
 #if VOLCAST_WITH_CUDA
 #include "api/cuda_bricked_backend.h"
 
-#include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <span>
+#include <string>
 #include <type_traits>
 
 #include "accel/brick_plan.h"
 #include "accel/brick_scheduler.h"
-#include "accel/minmax_octree.h"
-#include "accel/opacity_range_cache.h"
-#include "accel/opacity_range_table.h"
-#include "accel/worklist_builder.h"
-#include "api/cuda_pipeline_backend.h"
+#include "api/brick_report.h"
 #include "api/cuda_voxel_kind.h"
-#include "api/residency.h"
+#include "api/frame_conductor.h"
 #include "core/brick_march.h"
-#include "model/frame_setup.h"
 #include "volcast/error.h"
 
 namespace volcast {
@@ -52,9 +46,9 @@ class GpuBrickTarget final : public accel::BrickPassTarget {
   cuda::BrickRenderer& gpu_;
 };
 
-class CudaBrickedRenderer final : public Renderer, public ResidencyAware {
+class CudaBrickedTarget final : public Stage2Target {
  public:
-  explicit CudaBrickedRenderer(const CudaBrickedConfig& c) : config_(c), gpu_(0) {
+  explicit CudaBrickedTarget(const CudaBrickedConfig& c) : config_(c), gpu_(0) {
     if (accel::brickShiftOf(c.brickSize) < 3) {
       throw Error(ErrorKind::Usage,
                   "bricked renderer: brick size: expected a power of two in "
@@ -63,19 +57,15 @@ class CudaBrickedRenderer final : public Renderer, public ResidencyAware {
     }
   }
 
-  void setVolume(std::shared_ptr<const Volume> volume) override {
+  void setVolume(const std::shared_ptr<const Volume>& volume, SkippingState& skipping) override {
     if (!volume || volume->empty()) throw Error(ErrorKind::Usage, "setVolume: no volume");
     const Dims d = volume->dims();
-    volume_ = std::move(volume);
+    volume_ = volume;
     layout_ = core::makeBrickLayout(core::Int3{int(d.x), int(d.y), int(d.z)},
                                     accel::brickShiftOf(config_.brickSize), 1);
     // One octree serves both: its leaves (8^3) for the work lists, its level of side B for the
     // bricks' ranges.
-    octree_ = accel::MinMaxOctree::build(*volume_, accel::MinMaxOctree::kDefaultLeafSize,
-                                         config_.threads);
-    ranges_ = accel::BrickRanges::fromOctree(octree_, layout_);
-    builder_ = std::make_unique<accel::WorklistBuilder>(octree_);
-    rangeCache_.invalidate();
+    ranges_ = accel::BrickRanges::fromOctree(skipping.octree(config_.threads), layout_);
     report_ = ResidencyReport{};
     report_.bricked = true;
     report_.reason = "a bricked renderer";
@@ -87,73 +77,30 @@ class CudaBrickedRenderer final : public Renderer, public ResidencyAware {
     buildPool();
   }
 
-  Image render(const Camera& camera, const TransferFunction& tf, const RenderOptions& options,
-               RenderStats* stats) override {
-    if (!volume_) throw Error(ErrorKind::Usage, "render: setVolume was not called");
-    const auto start = Clock::now();
-    const core::FrameParams frame = makeFrameParams(*volume_, camera, tf, options);
-    const std::vector<core::Vec4> table = bakeTransferTable(tf, options);
+  FrameNeeds prepare(RenderOptions& o, SkippingState&) override {
+    FrameNeeds needs;
+    needs.ranges = true;  // the bricks the frame needs
+    needs.lists = o.ess != EssMode::None;
+    return needs;
+  }
+
+  Image render(const FrameWork& work, RenderStats& stats) override {
     frameReport_ = BrickedFrameReport{};
-    const int need = core::apronNeeded(frame.march);
-    if (need > layout_.apron) {
-      layout_.apron = need;  // every stored brick changes: a new pool, nothing resident
-      buildPool();
-      frameReport_.apronGrown = true;
-    }
-    const accel::OpacityRangeTable& ranges =
-        rangeCache_.get(table, frame.march, octree_.finiteMagnitude());
-    accel::WorklistBuildStats built;
-    cuda::WorklistInput input;
-    const bool skip = options.ess != EssMode::None;
-    if (skip) {
-      accel::WorklistBuildOptions wo;
-      wo.mode = options.ess;
-      wo.threads = options.threads;
-      built = builder_->build(frame, ranges, 0, frame.tiles.tileCount(), wo, worklist_);
-      input.view = worklist_.view();
-      input.regionCount = size_t(worklist_.regionCount());
-      input.segmentCount = worklist_.segments.size();
-    }
+    widenApronFor(work.frame.march);
     const auto planStart = Clock::now();
     const accel::BrickNeeds needs =
-        accel::planBrickNeeds(layout_, ranges_, ranges, frame, config_.threads);
+        accel::planBrickNeeds(layout_, ranges_, *work.ranges, work.frame, config_.threads);
     const auto s2 = Clock::now();
-    Image image(options.width, options.height);
-    gpu_.beginFrame(frame, table.data(), int(table.size()), skip ? &input : nullptr);
-    GpuBrickTarget target(gpu_);
-    const accel::BrickFrameStats st = scheduler_.renderFrame(target, needs);
-    const cuda::BrickFrameTimes t = gpu_.endFrame(image.data());
-    const auto end = Clock::now();
-
-    BrickedFrameReport& r = frameReport_;
-    r.needed = st.needed;
-    r.cacheHits = st.cacheHits;
-    r.uploaded = st.uploaded;
-    r.evicted = st.evicted;
-    r.passes = st.passes;
-    r.chunks = st.chunks;
-    r.cleanupPasses = st.cleanupPasses;
-    r.multiPass = st.multiPass;
-    r.stoppedEarly = st.stoppedEarly;
-    r.planMs = Ms(s2 - planStart).count();
-    r.kernelMs = t.kernelMs;
-    r.copyMs = t.copyMs;
-    r.scatterMs = t.scatterMs;
-    r.packMs = t.packMs;
-    r.uploadCallMs = t.uploadCallMs;
-    r.uploadBytes = t.uploadBytes;
+    Image image(work.options.width, work.options.height);
+    const cuda::BrickFrameTimes t = renderPasses(work, needs, image);
+    frameReport_.planMs = Ms(s2 - planStart).count();
     hasFrame_ = true;
-    if (stats) {
-      stats->totalMs = Ms(end - start).count();
-      stats->stage1Ms = Ms(s2 - start).count();
-      stats->stage2Ms = t.kernelMs;
-      stats->samples = t.samples;
-      stats->rays = uint64_t(options.width) * uint64_t(options.height);
-      stats->skippedFraction = skip ? built.skippedEstimate() : 0.0;
-      stats->backend = "cuda";
-      stats->device = deviceName();
-      stats->threads = 0;
-    }
+    stats.stage1Ms = Ms(s2 - work.start).count();
+    stats.stage2Ms = t.kernelMs;
+    stats.samples = t.samples;
+    stats.rays = uint64_t(work.options.width) * uint64_t(work.options.height);
+    stats.skippedFraction = work.lists ? work.listStats.skippedEstimate() : 0.0;
+    stats.threads = 0;
     return image;
   }
 
@@ -165,165 +112,99 @@ class CudaBrickedRenderer final : public Renderer, public ResidencyAware {
   const BrickedFrameReport* lastBrickedFrame() const noexcept override {
     return hasFrame_ ? &frameReport_ : nullptr;
   }
-  ResidencyReport& report() noexcept { return report_; }
 
  private:
-  void buildPool() {
-    const cuda::VoxelKind kind = cudaVoxelKind(volume_->type());
-    const accel::BrickBudget b =
-        accel::brickBudgetFor(config_.budgetBytes, layout_, voxelSize(volume_->type()));
-    const std::string what = volume_->source.empty() ? "volume" : volume_->source;
-    if (b.slots == 0) {
-      throw Error(ErrorKind::Runtime,
-                  what + ": a GPU memory budget of " + formatBytes(config_.budgetBytes) +
-                      " cannot hold one brick of " + std::to_string(config_.brickSize) + "^3 (" +
-                      std::to_string(layout_.stored()) + "^3 with the apron, " +
-                      formatBytes(b.slotBytes) + ") with the tables of " +
-                      std::to_string(layout_.brickCount()) + " bricks (" +
-                      formatBytes(b.tableBytes) +
-                      ") and two staging buffers; the smallest "
-                      "budget for this volume is " +
-                      formatBytes(b.minimumBytes));
-    }
-    cuda::BrickPoolSpec spec;
-    spec.voxels = volume_->data();
-    spec.type = kind;
-    spec.sampleScale = sampleScale(volume_->type());
-    spec.layout = layout_;
-    spec.slots = b.slots;
-    spec.constants = ranges_.constants.data();
-    spec.sampler = config_.strict ? cuda::SamplerPath::Strict : cuda::SamplerPath::Texture;
-    spec.stagingBytes = size_t(b.stagingBytes);
-    spec.packThreads = config_.threads;
-    spec.what = what;
-    gpu_.setPool(spec);
-    accel::BrickSchedulerOptions so;
-    so.overlap = config_.overlap;
-    scheduler_ = accel::BrickScheduler(gpu_.slots(), layout_.brickCount(), so);
-    report_.slots = gpu_.slots();
-    report_.apron = layout_.apron;
-    report_.poolBytes = cuda::brickPoolDeviceBytes(layout_, kind, gpu_.slots(), spec.stagingBytes);
+  // An isosurface or a longer step needs a wider apron: every stored brick changes, so a new
+  // pool with nothing resident.
+  void widenApronFor(const core::MarchParams& march) {
+    const int need = core::apronNeeded(march);
+    if (need <= layout_.apron) return;
+    layout_.apron = need;
+    buildPool();
+    frameReport_.apronGrown = true;
   }
+
+  // The frame's passes through the scheduler into image, and their times in the frame's report.
+  cuda::BrickFrameTimes renderPasses(const FrameWork& work, const accel::BrickNeeds& needs,
+                                     Image& image) {
+    cuda::WorklistInput input;
+    if (work.lists) {
+      input.view = work.lists->view();
+      input.regionCount = size_t(work.lists->regionCount());
+      input.segmentCount = work.lists->segments.size();
+    }
+    gpu_.beginFrame(work.frame, work.table.data(), int(work.table.size()),
+                    work.lists ? &input : nullptr);
+    GpuBrickTarget target(gpu_);
+    reportBrickFrame(scheduler_.renderFrame(target, needs), frameReport_);
+    const cuda::BrickFrameTimes t = gpu_.endFrame(image.data());
+    BrickedFrameReport& r = frameReport_;
+    r.kernelMs = t.kernelMs;
+    r.copyMs = t.copyMs;
+    r.scatterMs = t.scatterMs;
+    r.packMs = t.packMs;
+    r.uploadCallMs = t.uploadCallMs;
+    r.uploadBytes = t.uploadBytes;
+    return t;
+  }
+
+  void buildPool();
 
   CudaBrickedConfig config_;
   cuda::BrickRenderer gpu_;
   std::shared_ptr<const Volume> volume_;
   core::BrickLayout layout_;
-  accel::MinMaxOctree octree_;
   accel::BrickRanges ranges_;
-  std::unique_ptr<accel::WorklistBuilder> builder_;
-  accel::Worklist worklist_;
-  accel::OpacityRangeCache rangeCache_;
   accel::BrickScheduler scheduler_;
   ResidencyReport report_;
   BrickedFrameReport frameReport_;
   bool hasFrame_ = false;
 };
 
-// In core or bricked, decided when the volume is set.
-class BudgetedCudaRenderer final : public Renderer, public ResidencyAware {
- public:
-  explicit BudgetedCudaRenderer(const GpuMemoryOptions& o) : options_(o) {}
-
-  void setVolume(std::shared_ptr<const Volume> volume) override {
-    if (!volume || volume->empty()) throw Error(ErrorKind::Usage, "setVolume: no volume");
-    inner_.reset();  // frees the old volume's device memory before measuring what is free
-    bricked_ = nullptr;
-    uint64_t freeBytes = 0, totalBytes = 0;
-    cuda::deviceMemory(&freeBytes, &totalBytes);
-    ResidencyReport r;
-    r.volumeBytes = volume->byteSize();
-    r.freeBytes = freeBytes;
-    r.budgetFromFreeMemory = !options_.budgetBytes;
-    r.budgetBytes = options_.budgetBytes.value_or(
-        uint64_t(GpuMemoryOptions::kDefaultFraction * double(freeBytes)));
-    const bool fitsBudget = r.volumeBytes <= r.budgetBytes;
-    const bool fitsDevice = r.volumeBytes + cuda::kDeviceMemoryReserve <= freeBytes;
-    switch (options_.residency) {
-      case Residency::InCore:
-        r.bricked = false;
-        r.reason = "asked for";
-        break;
-      case Residency::Bricked:
-        r.bricked = true;
-        r.reason = "asked for";
-        break;
-      case Residency::Auto:
-        r.bricked = !fitsBudget || !fitsDevice;
-        r.reason = !fitsBudget   ? "the volume does not fit the budget"
-                   : !fitsDevice ? "the volume does not fit the free GPU memory"
-                                 : "the volume fits the budget";
-        break;
-    }
-    if (r.bricked) {
-      CudaBrickedConfig c;
-      c.budgetBytes = std::min<uint64_t>(r.budgetBytes, freeBytes > cuda::kDeviceMemoryReserve
-                                                            ? freeBytes - cuda::kDeviceMemoryReserve
-                                                            : 0);
-      c.brickSize = options_.brickSize;
-      c.strict = options_.strict;
-      c.overlap = options_.overlap;
-      c.threads = options_.threads;
-      auto b = std::make_unique<CudaBrickedRenderer>(c);
-      b->setVolume(volume);
-      const ResidencyReport& br = *b->residency();
-      r.brickSize = br.brickSize;
-      r.apron = br.apron;
-      r.bricks = br.bricks;
-      r.slots = br.slots;
-      r.poolBytes = br.poolBytes;
-      bricked_ = b.get();
-      inner_ = std::move(b);
-    } else {
-      inner_ = makeCudaPipelineRenderer();
-      inner_->setVolume(volume);
-    }
-    report_ = r;
-    hasReport_ = true;
+void CudaBrickedTarget::buildPool() {
+  const cuda::VoxelKind kind = cudaVoxelKind(volume_->type());
+  const accel::BrickBudget b =
+      accel::brickBudgetFor(config_.budgetBytes, layout_, voxelSize(volume_->type()));
+  const std::string what = volume_->source.empty() ? "volume" : volume_->source;
+  if (b.slots == 0) {
+    throw Error(ErrorKind::Runtime,
+                what + ": a GPU memory budget of " + formatBytes(config_.budgetBytes) +
+                    " cannot hold one brick of " + std::to_string(config_.brickSize) + "^3 (" +
+                    std::to_string(layout_.stored()) + "^3 with the apron, " +
+                    formatBytes(b.slotBytes) + ") with the tables of " +
+                    std::to_string(layout_.brickCount()) + " bricks (" + formatBytes(b.tableBytes) +
+                    ") and two staging buffers; the smallest "
+                    "budget for this volume is " +
+                    formatBytes(b.minimumBytes));
   }
-
-  Image render(const Camera& camera, const TransferFunction& tf, const RenderOptions& options,
-               RenderStats* stats) override {
-    if (!inner_) throw Error(ErrorKind::Usage, "render: setVolume was not called");
-    Image img = inner_->render(camera, tf, options, stats);
-    if (bricked_) {
-      // The apron may have widened: the pool's figures with it.
-      const ResidencyReport& br = *bricked_->residency();
-      report_.apron = br.apron;
-      report_.slots = br.slots;
-      report_.poolBytes = br.poolBytes;
-    }
-    return img;
-  }
-
-  std::string backendName() const override { return "cuda"; }
-  std::string deviceName() const override {
-    return inner_ ? inner_->deviceName() : std::string("CUDA device");
-  }
-  const ResidencyReport* residency() const noexcept override {
-    return hasReport_ ? &report_ : nullptr;
-  }
-  const BrickedFrameReport* lastBrickedFrame() const noexcept override {
-    return bricked_ ? bricked_->lastBrickedFrame() : nullptr;
-  }
-
- private:
-  GpuMemoryOptions options_;
-  std::unique_ptr<Renderer> inner_;
-  CudaBrickedRenderer* bricked_ = nullptr;
-  ResidencyReport report_;
-  bool hasReport_ = false;
-};
+  cuda::BrickPoolSpec spec;
+  spec.voxels = volume_->data();
+  spec.type = kind;
+  spec.sampleScale = sampleScale(volume_->type());
+  spec.layout = layout_;
+  spec.slots = b.slots;
+  spec.constants = ranges_.constants.data();
+  spec.sampler = config_.strict ? cuda::SamplerPath::Strict : cuda::SamplerPath::Texture;
+  spec.stagingBytes = size_t(b.stagingBytes);
+  spec.packThreads = config_.threads;
+  spec.what = what;
+  gpu_.setPool(spec);
+  accel::BrickSchedulerOptions so;
+  so.overlap = config_.overlap;
+  scheduler_ = accel::BrickScheduler(gpu_.slots(), layout_.brickCount(), so);
+  report_.slots = gpu_.slots();
+  report_.apron = layout_.apron;
+  report_.poolBytes = cuda::brickPoolDeviceBytes(layout_, kind, gpu_.slots(), spec.stagingBytes);
+}
 
 }  // namespace
 
-std::unique_ptr<Renderer> makeCudaBrickedRenderer(const CudaBrickedConfig& config) {
-  return std::make_unique<CudaBrickedRenderer>(config);
+std::unique_ptr<Stage2Target> makeCudaBrickedTarget(const CudaBrickedConfig& config) {
+  return std::make_unique<CudaBrickedTarget>(config);
 }
 
-std::unique_ptr<Renderer> makeBudgetedCudaRenderer(const GpuMemoryOptions& options) {
-  options.validate();
-  return std::make_unique<BudgetedCudaRenderer>(options);
+std::unique_ptr<Renderer> makeCudaBrickedRenderer(const CudaBrickedConfig& config) {
+  return std::make_unique<FrameConductor>(makeCudaBrickedTarget(config));
 }
 
 }  // namespace volcast

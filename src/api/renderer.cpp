@@ -8,7 +8,7 @@
 #include "volcast/gpu_memory.h"
 
 #if VOLCAST_WITH_CUDA
-#include "api/cuda_bricked_backend.h"
+#include "api/cuda_budgeted_backend.h"
 #include "api/cuda_pipeline_backend.h"
 #include "cuda/cuda_renderer.h"
 #include "cuda/stream_sync.h"

@@ -86,16 +86,22 @@ core::FrameParams makeFrameParams(const Volume& volume, const Camera& camera,
   m.box = {make3(o.clipMin[0] * last.x, o.clipMin[1] * last.y, o.clipMin[2] * last.z),
            make3(o.clipMax[0] * last.x, o.clipMax[1] * last.y, o.clipMax[2] * last.z)};
 
-  f.tiles.tileWidth = o.tileWidth;
-  f.tiles.tileHeight = o.tileHeight;
-  f.tiles.regionSize = o.regionSize;
-  f.tiles.imageWidth = o.width;
-  f.tiles.imageHeight = o.height;
+  f.tiles = makeTileGeometry(o);
   const auto& bg = o.background;
   f.background = core::make4(bg[0] * bg[3], bg[1] * bg[3], bg[2] * bg[3], bg[3]);
   f.jitter = o.jitter ? 1 : 0;
   f.jitterSeed = o.jitterSeed;
   return f;
+}
+
+core::TileGeometry makeTileGeometry(const RenderOptions& o) {
+  core::TileGeometry g;
+  g.tileWidth = o.tileWidth;
+  g.tileHeight = o.tileHeight;
+  g.regionSize = o.regionSize;
+  g.imageWidth = o.width;
+  g.imageHeight = o.height;
+  return g;
 }
 
 std::vector<core::Vec4> bakeTransferTable(const TransferFunction& tf, const RenderOptions& o) {

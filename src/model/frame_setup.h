@@ -20,4 +20,7 @@ std::vector<core::Vec4> bakeTransferTable(const TransferFunction& tf, const Rend
 
 core::CameraFrame makeCameraFrame(const Camera& camera, int width, int height);
 
+// The image's tiles and regions as the frame parameters will have them (before making them).
+core::TileGeometry makeTileGeometry(const RenderOptions& options);
+
 }  // namespace volcast
