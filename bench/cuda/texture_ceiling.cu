@@ -110,19 +110,8 @@ std::vector<CeilingResult> measureTextureCeiling(int n, int repeats) {
   p.kind = cudaMemcpyHostToDevice;
   VOLCAST_CUDA_CHECK(cudaMemcpy3D(&p));
 
-  auto makeTexture = [&](cudaTextureFilterMode filter) {
-    cudaResourceDesc res{};
-    res.resType = cudaResourceTypeArray;
-    res.res.array.array = raw;
-    cudaTextureDesc td{};
-    for (int i = 0; i < 3; ++i)
-      td.addressMode[i] = cudaAddressModeClamp;
-    td.filterMode = filter;
-    td.readMode = cudaReadModeNormalizedFloat;
-    return cuda::TextureObject::create(res, td);
-  };
-  const cuda::TextureObject linear = makeTexture(cudaFilterModeLinear);
-  const cuda::TextureObject point = makeTexture(cudaFilterModePoint);
+  const cuda::TextureObject linear = cuda::makeVolumeTexture(raw, true, cudaFilterModeLinear);
+  const cuda::TextureObject point = cuda::makeVolumeTexture(raw, true, cudaFilterModePoint);
   cuda::DeviceBuffer<float> out(size_t(kImage) * kImage);
 
   const float spacing = float(n) / float(kImage);  // the image covers the volume's face

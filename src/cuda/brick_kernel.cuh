@@ -41,15 +41,9 @@ __global__ void __launch_bounds__(kMaxBlockThreads)
   const auto classify = makeClassifier(classifierInput, smem);
   __syncthreads();
   const core::TileGeometry& g = f.tiles;
-  const int tile = int(blockIdx.x);
-  const int kk = g.regionSize * g.regionSize;
-  const int region = int(threadIdx.x) / kk, inRegion = int(threadIdx.x) % kk;
-  const int px = (region % g.regionsX()) * g.regionSize + inRegion % g.regionSize;
-  const int py = (region / g.regionsX()) * g.regionSize + inRegion / g.regionSize;
-  const int x = (tile % g.tilesX()) * g.tileWidth + px;
-  const int y = (tile / g.tilesX()) * g.tileHeight + py;
-  const bool active = region < g.regionsPerTile() && px < g.tileWidth && py < g.tileHeight &&
-                      x < g.imageWidth && y < g.imageHeight;
+  const TilePixel p = tilePixel(g, int(blockIdx.x), int(threadIdx.x));
+  const int x = p.x, y = p.y;
+  const bool active = p.active;
   unsigned unfinished = 0, samples = 0;
   if (active) {
     const size_t pix = size_t(y) * size_t(g.imageWidth) + size_t(x);

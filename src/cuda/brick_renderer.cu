@@ -3,9 +3,7 @@
 #include "cuda/brick_renderer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <thread>
 #include <vector>
@@ -14,36 +12,12 @@
 #include "cuda/brick_kernel.cuh"
 #include "cuda/device_buffer.h"
 #include "cuda/device_texture.h"
+#include "cuda/host_clock.h"
 #include "volcast/error.h"
 
 namespace volcast::cuda {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-std::string mib(uint64_t bytes) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f MiB", double(bytes) / (1024.0 * 1024.0));
-  return buf;
-}
-
-cudaChannelFormatDesc channelOf(VoxelKind k) {
-  switch (k) {
-    case VoxelKind::U8:
-      return cudaCreateChannelDesc(8, 0, 0, 0, cudaChannelFormatKindUnsigned);
-    case VoxelKind::U16:
-      return cudaCreateChannelDesc(16, 0, 0, 0, cudaChannelFormatKindUnsigned);
-    case VoxelKind::I16:
-      return cudaCreateChannelDesc(16, 0, 0, 0, cudaChannelFormatKindSigned);
-    case VoxelKind::F32:
-      return cudaCreateChannelDesc(32, 0, 0, 0, cudaChannelFormatKindFloat);
-  }
-  return cudaCreateChannelDesc(8, 0, 0, 0, cudaChannelFormatKindUnsigned);
-}
 
 class SurfaceObject {
  public:
@@ -53,9 +27,7 @@ class SurfaceObject {
   ~SurfaceObject() { reset(); }
   void create(cudaArray_t a) {
     reset();
-    cudaResourceDesc res{};
-    res.resType = cudaResourceTypeArray;
-    res.res.array.array = a;
+    const cudaResourceDesc res = arrayResource(a);
     VOLCAST_CUDA_CHECK(cudaCreateSurfaceObject(&s_, &res));
   }
   void reset() noexcept {
@@ -115,13 +87,6 @@ struct TicketEvent {
 };
 
 }  // namespace
-
-void deviceMemory(uint64_t* freeBytes, uint64_t* totalBytes) {
-  size_t f = 0, t = 0;
-  VOLCAST_CUDA_CHECK(cudaMemGetInfo(&f, &t));
-  if (freeBytes) *freeBytes = f;
-  if (totalBytes) *totalBytes = t;
-}
 
 uint64_t brickSlotBytes(const core::BrickLayout& layout, VoxelKind type) {
   return uint64_t(layout.storedVoxels()) * voxelBytes(type);
@@ -296,27 +261,18 @@ void BrickRenderer::setPool(const BrickPoolSpec& spec) {
   deviceMemory(&freeBytes, &totalBytes);
   requireDeviceMemory(bytes, freeBytes, totalBytes,
                       s.what + " (brick pool of " + std::to_string(s.slots) + " bricks of " +
-                          std::to_string(stored) + "^3 " + toString(s.type) + ", " + mib(bytes) +
-                          " with tables and staging)",
+                          std::to_string(stored) + "^3 " + toString(s.type) + ", " +
+                          formatMiB(bytes) + " with tables and staging)",
                       m.info.name);
 
   if (s.sampler == SamplerPath::Texture) {
-    const cudaChannelFormatDesc ch = channelOf(s.type);
+    const cudaChannelFormatDesc ch = voxelChannel(s.type);
     const cudaExtent extent =
         make_cudaExtent(size_t(grid.x) * stored, size_t(grid.y) * stored, size_t(grid.z) * stored);
     cudaArray_t a = nullptr;
     VOLCAST_CUDA_CHECK(cudaMalloc3DArray(&a, &ch, extent, cudaArraySurfaceLoadStore));
     m.atlas = CudaArray::adopt(a);
-    cudaResourceDesc res{};
-    res.resType = cudaResourceTypeArray;
-    res.res.array.array = a;
-    cudaTextureDesc tex{};
-    for (int i = 0; i < 3; ++i)
-      tex.addressMode[i] = cudaAddressModeClamp;
-    tex.filterMode = cudaFilterModeLinear;
-    tex.readMode = s.type == VoxelKind::F32 ? cudaReadModeElementType : cudaReadModeNormalizedFloat;
-    tex.normalizedCoords = 0;
-    m.atlasTexture = TextureObject::create(res, tex);
+    m.atlasTexture = makeVoxelTexture(a, s.type);
     m.atlasSurface.create(a);
   } else {
     m.linearPool.resize(size_t(s.slots) * slotBytes);
@@ -389,7 +345,7 @@ void BrickRenderer::upload(uint64_t ticket, const uint32_t* pairs, std::size_t c
                            uint64_t afterPass) {
   Impl& m = *impl_;
   if (!m.ready) throw Error(ErrorKind::Usage, "bricked CUDA renderer: no pool was set");
-  const auto t0 = Clock::now();
+  const auto t0 = HostClock::now();
   const core::BrickLayout& l = m.spec.layout;
   for (std::size_t i = 0; i < count; ++i) {
     if (pairs[2 * i] >= l.brickCount() || pairs[2 * i + 1] >= m.spec.slots) {
@@ -414,7 +370,7 @@ void BrickRenderer::upload(uint64_t ticket, const uint32_t* pairs, std::size_t c
     // The previous copy out of this pinned buffer must be done before it is refilled.
     VOLCAST_CUDA_CHECK(cudaEventSynchronize(m.copyDone[r].get()));
     m.collectCopyTiming(r);
-    const auto tp = Clock::now();
+    const auto tp = HostClock::now();
     std::byte* host = m.pinned[r].get();
     m.packBatch(pairs + 2 * i0, n, host);
     const std::size_t dataBytes = n * m.slotBytes;
@@ -589,7 +545,7 @@ BrickFrameTimes BrickRenderer::endFrame(float* rgba) {
   VOLCAST_CUDA_CHECK(cudaMemcpy(counts, m.counters.get(), sizeof counts, cudaMemcpyDeviceToHost));
   m.times.samples = counts[1];
   if (rgba) {
-    const auto t0 = Clock::now();
+    const auto t0 = HostClock::now();
     const core::TileGeometry& g = m.frame.tiles;
     VOLCAST_CUDA_CHECK(cudaMemcpy(rgba, m.image.get(),
                                   size_t(g.imageWidth) * size_t(g.imageHeight) * sizeof(float4),

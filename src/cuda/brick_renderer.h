@@ -24,9 +24,6 @@ namespace volcast::cuda {
 
 constexpr int kTicketRing = 8;
 
-// Free and total memory of the current device, in bytes.
-void deviceMemory(uint64_t* freeBytes, uint64_t* totalBytes);
-
 struct BrickPoolSpec {
   // The whole volume, x fastest, in host memory (a memory-mapped file is fine: only the bricks
   // that are uploaded are ever read). It must outlive the pool.

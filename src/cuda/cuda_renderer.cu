@@ -3,51 +3,19 @@
 #include "cuda/cuda_renderer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include "cuda/device_buffer.h"
 #include "cuda/device_texture.h"
+#include "cuda/host_clock.h"
 #include "cuda/render_launch.h"
 #include "volcast/error.h"
 
 namespace volcast::cuda {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-cudaChannelFormatDesc channelOf(VoxelKind k) {
-  switch (k) {
-    case VoxelKind::U8:
-      return cudaCreateChannelDesc(8, 0, 0, 0, cudaChannelFormatKindUnsigned);
-    case VoxelKind::U16:
-      return cudaCreateChannelDesc(16, 0, 0, 0, cudaChannelFormatKindUnsigned);
-    case VoxelKind::I16:
-      return cudaCreateChannelDesc(16, 0, 0, 0, cudaChannelFormatKindSigned);
-    case VoxelKind::F32:
-      return cudaCreateChannelDesc(32, 0, 0, 0, cudaChannelFormatKindFloat);
-  }
-  return cudaCreateChannelDesc(8, 0, 0, 0, cudaChannelFormatKindUnsigned);
-}
-
-std::string mib(uint64_t bytes) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f MiB", double(bytes) / (1024.0 * 1024.0));
-  return buf;
-}
-
-uint64_t freeDeviceMemory(uint64_t* total) {
-  size_t f = 0, t = 0;
-  VOLCAST_CUDA_CHECK(cudaMemGetInfo(&f, &t));
-  if (total) *total = t;
-  return f;
-}
 
 // Largest number of segments any tile of the frame has.
 uint32_t maxSegmentsPerTile(const WorklistInput& w, int tiles, int regionsPerTile) {
@@ -165,16 +133,6 @@ std::string DeviceInfo::describe() const {
   return buf;
 }
 
-void requireDeviceMemory(uint64_t bytesNeeded, uint64_t bytesFree, uint64_t bytesTotal,
-                         const std::string& what, const std::string& deviceName) {
-  if (bytesNeeded + kDeviceMemoryReserve <= bytesFree) return;
-  throw Error(ErrorKind::Runtime, what + ": needs " + mib(bytesNeeded) + " of GPU memory (plus " +
-                                      mib(kDeviceMemoryReserve) + " reserved for frames), but " +
-                                      deviceName + " has " + mib(bytesFree) + " free of " +
-                                      mib(bytesTotal) +
-                                      " (volumes larger than GPU memory are not supported yet)");
-}
-
 struct FrameRenderer::Impl {
   DeviceInfo info;
 
@@ -215,15 +173,12 @@ struct FrameRenderer::Impl {
       cudaArray_t a = nullptr;
       VOLCAST_CUDA_CHECK(cudaMallocArray(&a, &d, size_t(n), 0));
       tableArray = CudaArray::adopt(a);
-      cudaResourceDesc res{};
-      res.resType = cudaResourceTypeArray;
-      res.res.array.array = a;
       cudaTextureDesc tex{};
       tex.addressMode[0] = cudaAddressModeClamp;
       tex.filterMode = cudaFilterModeLinear;
       tex.readMode = cudaReadModeElementType;
       tex.normalizedCoords = 0;
-      tableTexture = TextureObject::create(res, tex);
+      tableTexture = TextureObject::create(arrayResource(a), tex);
     }
     VOLCAST_CUDA_CHECK(cudaMemcpy2DToArrayAsync(
         tableArray.get(), 0, 0, table, sizeof(core::Vec4) * size_t(n),
@@ -233,9 +188,10 @@ struct FrameRenderer::Impl {
   void ensureLinearVolume() {
     if (volumeLinear.get()) return;
     const uint64_t bytes = uint64_t(dims.x) * dims.y * dims.z * voxelBytes(kind);
-    uint64_t total = 0;
-    requireDeviceMemory(bytes, freeDeviceMemory(&total), total,
-                        what + " (linear copy for the strict path)", info.name);
+    uint64_t freeBytes = 0, total = 0;
+    deviceMemory(&freeBytes, &total);
+    requireDeviceMemory(bytes, freeBytes, total, what + " (linear copy for the strict path)",
+                        info.name);
     volumeLinear.resize(bytes);
     cudaMemcpy3DParms p{};
     p.srcArray = volumeArray.get();
@@ -284,13 +240,14 @@ void FrameRenderer::setVolume(const VolumeUpload& v) {
   m.volumeLinear = DeviceBuffer<std::byte>();
   const uint64_t bytes =
       uint64_t(v.dims.x) * uint64_t(v.dims.y) * uint64_t(v.dims.z) * voxelBytes(v.type);
-  uint64_t total = 0;
-  requireDeviceMemory(bytes, freeDeviceMemory(&total), total,
+  uint64_t freeBytes = 0, total = 0;
+  deviceMemory(&freeBytes, &total);
+  requireDeviceMemory(bytes, freeBytes, total,
                       v.what + " (" + std::to_string(v.dims.x) + "x" + std::to_string(v.dims.y) +
                           "x" + std::to_string(v.dims.z) + " " + toString(v.type) + ")",
                       d.name);
 
-  const cudaChannelFormatDesc ch = channelOf(v.type);
+  const cudaChannelFormatDesc ch = voxelChannel(v.type);
   const cudaExtent extent = make_cudaExtent(size_t(v.dims.x), size_t(v.dims.y), size_t(v.dims.z));
   cudaArray_t a = nullptr;
   VOLCAST_CUDA_CHECK(cudaMalloc3DArray(&a, &ch, extent));
@@ -303,18 +260,7 @@ void FrameRenderer::setVolume(const VolumeUpload& v) {
   p.kind = cudaMemcpyDefault;  // host voxels, or a device array's (copied device to device)
   VOLCAST_CUDA_CHECK(cudaMemcpy3D(&p));
 
-  cudaResourceDesc res{};
-  res.resType = cudaResourceTypeArray;
-  res.res.array.array = a;
-  cudaTextureDesc tex{};
-  for (int i = 0; i < 3; ++i)
-    tex.addressMode[i] = cudaAddressModeClamp;
-  tex.filterMode = cudaFilterModeLinear;
-  // Integers read as normalised floats (u8 / 255, u16 / 65535, i16 / 32767): the same "sample
-  // units" as the CPU's sampleScale. Floats are read as they are.
-  tex.readMode = v.type == VoxelKind::F32 ? cudaReadModeElementType : cudaReadModeNormalizedFloat;
-  tex.normalizedCoords = 0;
-  m.volumeTexture = TextureObject::create(res, tex);
+  m.volumeTexture = makeVoxelTexture(a, v.type);
   m.dims = v.dims;
   m.kind = v.type;
   m.scale = v.sampleScale;
@@ -337,7 +283,7 @@ FrameResult FrameRenderer::render(const core::FrameParams& f, const core::Vec4* 
   const core::TileGeometry& g = f.tiles;
   const int threads = checkedBlockThreads(g);
   FrameResult result;
-  const auto t0 = Clock::now();
+  const auto t0 = HostClock::now();
   m.uploadTable(table, tableSize);
   if (options.sampler == SamplerPath::Strict) m.ensureLinearVolume();
 
@@ -419,7 +365,7 @@ FrameResult FrameRenderer::render(const core::FrameParams& f, const core::Vec4* 
   result.samples = counts[0];
   result.fetches = counts[1];
   if (rgba) {
-    const auto t1 = Clock::now();
+    const auto t1 = HostClock::now();
     VOLCAST_CUDA_CHECK(cudaMemcpyAsync(rgba, m.image.get(), pixels * sizeof(float4),
                                        cudaMemcpyDeviceToHost, l.stream));
     VOLCAST_CUDA_CHECK(cudaStreamSynchronize(l.stream));

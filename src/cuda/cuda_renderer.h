@@ -10,6 +10,7 @@
 
 #include "core/frame.h"
 #include "core/worklist.h"
+#include "cuda/device_memory.h"
 
 namespace volcast::cuda {
 
@@ -37,12 +38,6 @@ struct DeviceInfo {
 // Makes `device` current and reads what it offers; Error(Runtime) naming `what` when there is no
 // such device.
 DeviceInfo openDevice(int device, const char* what);
-
-// Throws Error(Runtime) when `bytesNeeded` (plus a reserve for frame buffers) does not fit in
-// `bytesFree`; the message names what, both sizes and the device. Pure: testable without a GPU.
-void requireDeviceMemory(uint64_t bytesNeeded, uint64_t bytesFree, uint64_t bytesTotal,
-                         const std::string& what, const std::string& deviceName);
-constexpr uint64_t kDeviceMemoryReserve = 256ull << 20;  // frame buffers, work lists, the TF
 
 struct VolumeUpload {
   const void* data = nullptr;  // x-fastest voxels, dims.x * dims.y * dims.z of `type`

@@ -1,5 +1,5 @@
-// RAII owners of CUDA arrays and texture objects, and the two textures the renderer reads:
-// the volume (3D, hardware trilinear) and the baked transfer-function table (1D float4, linear).
+// RAII owners of CUDA arrays and texture objects, and how the renderers' volume textures are made
+// (3D, hardware trilinear, the voxels' channel format): the in-core volume's and the brick atlas.
 #pragma once
 
 #include <cuda_runtime.h>
@@ -9,6 +9,7 @@
 
 #include "core/vec.h"
 #include "cuda/cuda_check.h"
+#include "cuda/cuda_renderer.h"
 
 namespace volcast::cuda {
 
@@ -70,5 +71,47 @@ class TextureObject {
  private:
   cudaTextureObject_t t_ = 0;
 };
+
+// A resource description naming the whole array.
+inline cudaResourceDesc arrayResource(cudaArray_t a) {
+  cudaResourceDesc res{};
+  res.resType = cudaResourceTypeArray;
+  res.res.array.array = a;
+  return res;
+}
+
+// The channel format a voxel type is stored with.
+inline cudaChannelFormatDesc voxelChannel(VoxelKind k) {
+  switch (k) {
+    case VoxelKind::U8:
+      return cudaCreateChannelDesc(8, 0, 0, 0, cudaChannelFormatKindUnsigned);
+    case VoxelKind::U16:
+      return cudaCreateChannelDesc(16, 0, 0, 0, cudaChannelFormatKindUnsigned);
+    case VoxelKind::I16:
+      return cudaCreateChannelDesc(16, 0, 0, 0, cudaChannelFormatKindSigned);
+    case VoxelKind::F32:
+      return cudaCreateChannelDesc(32, 0, 0, 0, cudaChannelFormatKindFloat);
+  }
+  return cudaCreateChannelDesc(8, 0, 0, 0, cudaChannelFormatKindUnsigned);
+}
+
+// A 3D texture over the array in unnormalised coordinates, clamped at the edges and filtered as
+// asked. `normalised`: integers read as normalised floats (u8 / 255, u16 / 65535, i16 / 32767:
+// the same "sample units" as the CPU's sampleScale); otherwise values are read as they are.
+inline TextureObject makeVolumeTexture(cudaArray_t a, bool normalised,
+                                       cudaTextureFilterMode filter = cudaFilterModeLinear) {
+  cudaTextureDesc tex{};
+  for (int i = 0; i < 3; ++i)
+    tex.addressMode[i] = cudaAddressModeClamp;
+  tex.filterMode = filter;
+  tex.readMode = normalised ? cudaReadModeNormalizedFloat : cudaReadModeElementType;
+  tex.normalizedCoords = 0;
+  return TextureObject::create(arrayResource(a), tex);
+}
+
+// The volume texture of a voxel type: floats as they are, integers normalised.
+inline TextureObject makeVoxelTexture(cudaArray_t a, VoxelKind k) {
+  return makeVolumeTexture(a, k != VoxelKind::F32);
+}
 
 }  // namespace volcast::cuda

@@ -76,16 +76,8 @@ inline RangeTableUpload makeRangeTable(const core::Vec4* table, int size,
 // The table's prefix form as the kernel reads it (thresholds off: any table), prefix pointing at
 // a copy of t.prefix (on the device, or the host for tests).
 inline accel::RangeTableView prefixView(const RangeTableUpload& t, const int32_t* prefix) {
-  accel::RangeTableView v;
-  v.prefix = prefix;
-  v.size = t.size;
-  v.firstVisible = t.firstVisible;
-  v.mode = t.mode;
-  v.windowLo = t.windowLo;
-  v.windowInvWidth = t.windowInvWidth;
-  v.iso = t.iso;
-  v.eps = t.eps;
-  return v;
+  return accel::RangeTableView{prefix,     t.size,           t.firstVisible, t.mode,
+                               t.windowLo, t.windowInvWidth, t.iso,          t.eps};
 }
 
 enum class GpuEssMode { Corners, Conservative };

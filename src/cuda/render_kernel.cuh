@@ -72,6 +72,27 @@ VOLCAST_HDI int blockThreadsFor(const core::TileGeometry& g) {
   return (t + 31) & ~31;
 }
 
+// A thread's pixel: threads are laid out region by region inside the tile (region-major order,
+// row-major inside a region). Inactive threads (past the tile's regions, the tile or the image)
+// render nothing but take part in the warp's reductions.
+struct TilePixel {
+  int region;
+  int x, y;
+  bool active;
+};
+
+__device__ __forceinline__ TilePixel tilePixel(const core::TileGeometry& g, int tile, int thread) {
+  const int kk = g.regionSize * g.regionSize;
+  const int region = thread / kk, inRegion = thread % kk;
+  const int px = (region % g.regionsX()) * g.regionSize + inRegion % g.regionSize;
+  const int py = (region / g.regionsX()) * g.regionSize + inRegion / g.regionSize;
+  const int x = (tile % g.tilesX()) * g.tileWidth + px;
+  const int y = (tile / g.tilesX()) * g.tileHeight + py;
+  const bool active = region < g.regionsPerTile() && px < g.tileWidth && py < g.tileHeight &&
+                      x < g.imageWidth && y < g.imageHeight;
+  return TilePixel{region, x, y, active};
+}
+
 __device__ __forceinline__ core::TableClassifier makeClassifier(const GlobalTable& in, float4*) {
   return core::TableClassifier{in.table, in.size};
 }
@@ -123,15 +144,9 @@ __global__ void __launch_bounds__(kMaxBlockThreads)
   }
   __syncthreads();
 
-  // This thread's pixel: region-major order inside the tile.
-  const int kk = g.regionSize * g.regionSize;
-  const int region = int(threadIdx.x) / kk, inRegion = int(threadIdx.x) % kk;
-  const int px = (region % g.regionsX()) * g.regionSize + inRegion % g.regionSize;
-  const int py = (region / g.regionsX()) * g.regionSize + inRegion / g.regionSize;
-  const int x = (tile % g.tilesX()) * g.tileWidth + px;
-  const int y = (tile / g.tilesX()) * g.tileHeight + py;
-  const bool active = region < g.regionsPerTile() && px < g.tileWidth && py < g.tileHeight &&
-                      x < g.imageWidth && y < g.imageHeight;
+  const TilePixel p = tilePixel(g, tile, int(threadIdx.x));
+  const int region = p.region, x = p.x, y = p.y;
+  const bool active = p.active;
 
   unsigned samples = 0, fetches = 0;
   if (active) {
