@@ -22,8 +22,8 @@ void LoadContext::note(const std::string& text) const {
 }
 
 Progress LoadContext::progress(uint64_t total) const {
-  return Progress::forLoad("loading " + std::filesystem::path(path).filename().string(), total,
-                           options.progress);
+  return ProgressBar::onStderr("loading " + std::filesystem::path(path).filename().string(), total,
+                               options.progress);
 }
 
 std::string LoadContext::resolve(const std::string& name, const std::string& field) const {
