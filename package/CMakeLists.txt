@@ -8,7 +8,8 @@ include(CMakePackageConfigHelpers)
 # The objects of the libraries that implement include/volcast, all of them (so every public
 # function is kept); linking volcast_api brings the rest (backends, accel) and the dependencies.
 add_library(volcast_shared SHARED libvolcast.cpp $<TARGET_OBJECTS:volcast_api>
-            $<TARGET_OBJECTS:volcast_model> $<TARGET_OBJECTS:volcast_io>)
+            $<TARGET_OBJECTS:volcast_model> $<TARGET_OBJECTS:volcast_io>
+            $<TARGET_OBJECTS:volcast_series>)
 target_link_libraries(volcast_shared PRIVATE volcast_api volcast_warnings)
 target_include_directories(volcast_shared PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

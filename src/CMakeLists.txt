@@ -71,3 +71,13 @@ else()
   target_compile_definitions(volcast_api PRIVATE VOLCAST_WITH_CUDA=0)
 endif()
 add_library(volcast::volcast ALIAS volcast_api)
+
+# series: time series of volumes (a list, a glob, a numbered folder, one 4-D file), read a step at
+# a time, and the prefetch thread that prepares the next step. On io and model only; part of
+# volcast::volcast.
+file(GLOB VOLCAST_SERIES_SOURCES CONFIGURE_DEPENDS series/*.cpp)
+add_library(volcast_series STATIC ${VOLCAST_SERIES_SOURCES})
+target_link_libraries(volcast_series PUBLIC volcast_model volcast_io PRIVATE Threads::Threads
+                      volcast_warnings)
+target_link_libraries(volcast_api PUBLIC volcast_series)
+

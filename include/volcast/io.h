@@ -45,6 +45,9 @@ struct LoadOptions {
   std::optional<uint64_t> maxBytes;
   // OpenVDB: the grid to read (default: the first scalar float grid).
   std::string gridName;
+  // 4-D files (NIfTI dim[4] > 1, NRRD with a time axis, MetaImage NDims = 4): the step to read
+  // (default 0, with a note); only that step's bytes are read (volcast/series.h for all steps).
+  std::optional<int64_t> timeStep;
 };
 
 // Any supported format, chosen by --format, else by extension, else by magic bytes (raw needs

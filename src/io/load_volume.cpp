@@ -7,6 +7,7 @@
 #include "io/readers.h"
 #include "io/streams.h"
 #include "io/text_fields.h"
+#include "io/time_steps.h"
 #include "volcast/error.h"
 #include "volcast/input_file.h"
 #include "volcast/io.h"
@@ -251,6 +252,14 @@ Volume loadVolume(const std::string& path, const LoadOptions& options) {
       notBuiltIn(path, format, "libtiff (libtiff-dev)");
 #endif
     }
+    if (auto steps = io::probeTimeSteps(path, format, ctx)) {
+      // A 4-D file: one step, read alone.
+      if (!options.timeStep) {
+        ctx.note(std::to_string(steps->steps) +
+                 " time steps: step 0 is read (volcast render --time T picks another)");
+      }
+      return io::readTimeStep(*steps, options.timeStep.value_or(0), ctx);
+    }
     if (format.empty()) {
       throwBadInput(path, "format",
                     "a supported volume format (see `volcast info --formats`; raw needs "
@@ -269,6 +278,10 @@ Volume loadVolume(const std::string& path, const LoadOptions& options) {
 }
 
 namespace io {
+
+std::string formatOfExtension(const std::string& path) {
+  return formatByExtension(path);
+}
 
 Volume readFromMemory(const std::string& format, std::span<const std::byte> bytes,
                       const LoadOptions& options, const std::string& name) {

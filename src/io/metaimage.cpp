@@ -10,6 +10,7 @@
 #include "io/readers.h"
 #include "io/streams.h"
 #include "io/text_fields.h"
+#include "io/time_steps.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
 
@@ -112,44 +113,76 @@ bool safeIntPattern(const std::string& p) {
   return conversions == 1;
 }
 
-}  // namespace
+// What a header says: one step's geometry and type, the steps (NDims = 4), and where the data
+// is (no file opened yet).
+struct MetaLayout {
+  VolumeSpec spec;
+  int64_t steps = 1;
+  bool binary = true, compressed = false;
+  int64_t headerSize = 0;
+  bool local = false;                  // the data follows the header (.mha)
+  std::vector<std::string> dataNames;  // else: the data files, as named
+  std::string dimText, typeText;       // for messages
+};
 
-Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
-  const auto bytes = f->bytes();
-  // The text header is short; never scan a whole binary .mha for lines.
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  const MetaHeader h = parseMetaHeader(text, ctx.path);
+std::vector<std::string> dataFileNames(const MetaHeader& h, const std::string& file) {
+  std::vector<std::string> names;
+  const auto words = splitWords(h.dataFile);
+  if (!words.empty() && toLower(words[0]) == "list") {
+    names = h.listFiles;
+  } else if (words.size() >= 3 && h.dataFile.find('%') != std::string::npos) {
+    const std::string pattern(words[0]);
+    if (!safeIntPattern(pattern)) {
+      throwBadInput(file, "ElementDataFile", "a pattern with one %d", quote(pattern));
+    }
+    const int64_t lo = intField(file, "ElementDataFile min", words[1]);
+    const int64_t hi = intField(file, "ElementDataFile max", words[2]);
+    const int64_t step = words.size() > 3 ? intField(file, "ElementDataFile step", words[3]) : 1;
+    if (step <= 0 || hi < lo || (hi - lo) / step > 1000000) {
+      throwBadInput(file, "ElementDataFile", "min max step naming 1 to 10^6 files",
+                    quote(h.dataFile));
+    }
+    for (int64_t n = lo; n <= hi; n += step)
+      names.push_back(formatPattern(file, pattern, n));
+  } else {
+    names.push_back(h.dataFile);
+  }
+  if (names.empty()) throwBadInput(file, "ElementDataFile", "file names", "an empty LIST");
+  return names;
+}
+
+MetaLayout layoutOf(const MetaHeader& h, const std::string& file) {
+  MetaLayout out;
   const auto get = [&](const char* key) -> const std::string* {
     const auto it = h.fields.find(key);
     return it == h.fields.end() ? nullptr : &it->second;
   };
   if (const auto* ot = get("objecttype"); ot && toLower(*ot) != "image") {
-    throwBadInput(ctx.path, "ObjectType", "Image", quote(*ot));
+    throwBadInput(file, "ObjectType", "Image", quote(*ot));
   }
   const auto* ndimsText = get("ndims");
-  if (!ndimsText) throwBadInput(ctx.path, "NDims", "a field", "none");
-  const int64_t ndims = intField(ctx.path, "NDims", *ndimsText);
-  if (ndims < 1 || ndims > 4) throwBadInput(ctx.path, "NDims", "1 to 4", *ndimsText);
+  if (!ndimsText) throwBadInput(file, "NDims", "a field", "none");
+  const int64_t ndims = intField(file, "NDims", *ndimsText);
+  if (ndims < 1 || ndims > 4) throwBadInput(file, "NDims", "1 to 4", *ndimsText);
   const auto* dimText = get("dimsize");
-  if (!dimText) throwBadInput(ctx.path, "DimSize", "a field", "none");
-  const auto dims = intsField(ctx.path, "DimSize", *dimText, std::size_t(ndims), 0);
-  checkDims(ctx.path, "DimSize", dims.data(), int(dims.size()));
-  if (ndims == 4 && dims[3] != 1) {
-    throwBadInput(ctx.path, "DimSize", "a 3D volume (4th size 1)", *dimText);
-  }
+  if (!dimText) throwBadInput(file, "DimSize", "a field", "none");
+  out.dimText = *dimText;
+  const auto dims = intsField(file, "DimSize", *dimText, std::size_t(ndims), 0);
+  checkDims(file, "DimSize", dims.data(), int(dims.size()));
+  if (ndims == 4) out.steps = dims[3];  // time, the slowest axis
   const auto* typeText = get("elementtype");
-  if (!typeText) throwBadInput(ctx.path, "ElementType", "a field", "none");
+  if (!typeText) throwBadInput(file, "ElementType", "a field", "none");
+  out.typeText = *typeText;
   const auto type = metaType(*typeText);
   if (!type)
-    throwBadInput(ctx.path, "ElementType", "MET_UCHAR, MET_SHORT, MET_FLOAT, ...",
-                  quote(*typeText));
+    throwBadInput(file, "ElementType", "MET_UCHAR, MET_SHORT, MET_FLOAT, ...", quote(*typeText));
   if (const auto* ch = get("elementnumberofchannels")) {
-    if (intField(ctx.path, "ElementNumberOfChannels", *ch) != 1) {
-      throwBadInput(ctx.path, "ElementNumberOfChannels", "1 (a scalar volume)", *ch);
+    if (intField(file, "ElementNumberOfChannels", *ch) != 1) {
+      throwBadInput(file, "ElementNumberOfChannels", "1 (a scalar volume)", *ch);
     }
   }
   const std::size_t nd3 = std::size_t(std::min<int64_t>(ndims, 3));
-  VolumeSpec spec;
+  VolumeSpec& spec = out.spec;
   spec.stored = *type;
   spec.dimsField = "DimSize";
   FileGeometry& g = spec.geometry;
@@ -161,15 +194,15 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
   const std::string* sp = get("elementspacing");
   if (!sp) sp = get("elementsize");
   if (sp) {
-    const auto s = doublesField(ctx.path, "ElementSpacing", *sp, std::size_t(ndims), 0);
+    const auto sv = doublesField(file, "ElementSpacing", *sp, std::size_t(ndims), 0);
     for (std::size_t i = 0; i < nd3; ++i)
-      g.spacing[i] = s[i];
+      g.spacing[i] = sv[i];
   }
   const std::string* off = get("offset");
   if (!off) off = get("origin");
   if (!off) off = get("position");
   if (off) {
-    const auto o = doublesField(ctx.path, "Offset", *off, std::size_t(ndims), 0);
+    const auto o = doublesField(file, "Offset", *off, std::size_t(ndims), 0);
     for (std::size_t i = 0; i < nd3; ++i)
       g.origin[i] = o[i];
   }
@@ -177,7 +210,7 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
   if (!tm) tm = get("rotation");
   if (!tm) tm = get("orientation");
   if (tm) {
-    const auto m = doublesField(ctx.path, "TransformMatrix", *tm, std::size_t(ndims * ndims), 0);
+    const auto m = doublesField(file, "TransformMatrix", *tm, std::size_t(ndims * ndims), 0);
     // ITK writes each index axis's direction as a consecutive group (column by column).
     for (std::size_t a = 0; a < nd3; ++a)
       for (std::size_t r = 0; r < nd3; ++r)
@@ -185,18 +218,43 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
   }
   bool msb = false;
   if (const auto* b = get("binarydatabyteordermsb"))
-    msb = metaBool(ctx.path, "BinaryDataByteOrderMSB", *b);
-  if (const auto* b = get("elementbyteordermsb"))
-    msb = metaBool(ctx.path, "ElementByteOrderMSB", *b);
+    msb = metaBool(file, "BinaryDataByteOrderMSB", *b);
+  if (const auto* b = get("elementbyteordermsb")) msb = metaBool(file, "ElementByteOrderMSB", *b);
   spec.endian = msb ? Endian::Big : Endian::Little;
-  bool compressed = false, binary = true;
-  if (const auto* c = get("compresseddata")) compressed = metaBool(ctx.path, "CompressedData", *c);
-  if (const auto* b = get("binarydata")) binary = metaBool(ctx.path, "BinaryData", *b);
-  int64_t headerSize = 0;
+  if (const auto* c = get("compresseddata")) out.compressed = metaBool(file, "CompressedData", *c);
+  if (const auto* b = get("binarydata")) out.binary = metaBool(file, "BinaryData", *b);
   if (const auto* hs = get("headersize")) {
-    headerSize = intField(ctx.path, "HeaderSize", *hs);
-    if (headerSize < -1) throwBadInput(ctx.path, "HeaderSize", "-1 or a count >= 0", *hs);
+    out.headerSize = intField(file, "HeaderSize", *hs);
+    if (out.headerSize < -1) throwBadInput(file, "HeaderSize", "-1 or a count >= 0", *hs);
   }
+  out.local = toLower(h.dataFile) == "local";
+  if (!out.local) out.dataNames = dataFileNames(h, file);
+  return out;
+}
+
+}  // namespace
+
+Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
+  const auto bytes = f->bytes();
+  // The text header is short; never scan a whole binary .mha for lines.
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const MetaHeader h = parseMetaHeader(text, ctx.path);
+  const MetaLayout layout = layoutOf(h, ctx.path);
+  if (layout.steps != 1) {
+    // From a file, loadVolume reads one step (time_steps.h); memory input stays 3-D.
+    throwBadInput(ctx.path, "DimSize", "a 3D volume (4-D files are read a step at a time)",
+                  layout.dimText);
+  }
+  VolumeSpec spec = layout.spec;
+  const FileGeometry& g = spec.geometry;
+  const std::string* dimText = &layout.dimText;
+  const std::string* typeText = &layout.typeText;
+  const bool compressed = layout.compressed, binary = layout.binary;
+  const int64_t headerSize = layout.headerSize;
+  const auto get = [&](const char* key) -> const std::string* {
+    const auto it = h.fields.find(key);
+    return it == h.fields.end() ? nullptr : &it->second;
+  };
 
   // The data: LOCAL (after the header), one file, a LIST, or a printf pattern of slice files.
   struct Part {
@@ -205,33 +263,10 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
     std::string name;
   };
   std::vector<Part> parts;
-  const auto words = splitWords(h.dataFile);
-  if (toLower(h.dataFile) == "local") {
+  if (layout.local) {
     parts.push_back({f, h.dataOffset, ctx.path});
   } else {
-    std::vector<std::string> names;
-    if (!words.empty() && toLower(words[0]) == "list") {
-      names = h.listFiles;
-    } else if (words.size() >= 3 && h.dataFile.find('%') != std::string::npos) {
-      const std::string pattern(words[0]);
-      if (!safeIntPattern(pattern)) {
-        throwBadInput(ctx.path, "ElementDataFile", "a pattern with one %d", quote(pattern));
-      }
-      const int64_t lo = intField(ctx.path, "ElementDataFile min", words[1]);
-      const int64_t hi = intField(ctx.path, "ElementDataFile max", words[2]);
-      const int64_t step =
-          words.size() > 3 ? intField(ctx.path, "ElementDataFile step", words[3]) : 1;
-      if (step <= 0 || hi < lo || (hi - lo) / step > 1000000) {
-        throwBadInput(ctx.path, "ElementDataFile", "min max step naming 1 to 10^6 files",
-                      quote(h.dataFile));
-      }
-      for (int64_t n = lo; n <= hi; n += step)
-        names.push_back(formatPattern(ctx.path, pattern, n));
-    } else {
-      names.push_back(h.dataFile);
-    }
-    if (names.empty()) throwBadInput(ctx.path, "ElementDataFile", "file names", "an empty LIST");
-    for (const auto& n : names) {
+    for (const auto& n : layout.dataNames) {
       const auto df = ctx.openDetached(n, "ElementDataFile");
       parts.push_back({df, 0, df->name()});
     }
@@ -305,6 +340,44 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
     base += p.file->size();
   }
   return b.finish();
+}
+
+std::optional<TimeStepLayout> probeMetaImageSteps(std::span<const std::byte> header,
+                                                  uint64_t fileSize, const LoadContext& ctx) {
+  const std::string_view text(reinterpret_cast<const char*>(header.data()), header.size());
+  MetaHeader h;
+  try {
+    h = parseMetaHeader(text, ctx.path);
+  } catch (const Error&) {
+    if (header.size() < fileSize) return std::nullopt;  // a header beyond the prefix: the reader's
+    throw;
+  }
+  const MetaLayout layout = layoutOf(h, ctx.path);
+  if (layout.steps <= 1) return std::nullopt;
+  if (!layout.binary) {
+    throwBadInput(ctx.path, "BinaryData", "True in a 4-D image (read a step at a time)", "False");
+  }
+  TimeStepLayout t;
+  t.format = "metaimage";
+  t.steps = layout.steps;
+  t.spec = layout.spec;
+  t.deflated = layout.compressed;
+  if (layout.local) {
+    t.parts.push_back({ctx.path, h.dataOffset});
+  } else {
+    for (const auto& n : layout.dataNames)
+      t.parts.push_back({ctx.resolve(n, "ElementDataFile"), 0});
+  }
+  for (auto& part : t.parts) {
+    if (layout.headerSize == -1 && !layout.compressed) {  // the data ends the file
+      const uint64_t size = inputFileSize(part.path, "ElementDataFile");
+      part.offset = size - std::min(size, t.partBytes());
+    } else {
+      part.offset += uint64_t(std::max<int64_t>(layout.headerSize, 0));
+    }
+  }
+  checkTimeStepLayout(t, ctx.path);
+  return t;
 }
 
 }  // namespace volcast::io

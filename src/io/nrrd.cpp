@@ -10,6 +10,7 @@
 #include "io/readers.h"
 #include "io/streams.h"
 #include "io/text_fields.h"
+#include "io/time_steps.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
 
@@ -255,11 +256,31 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& file) {
 
 namespace {
 
-// The three spatial axes of a header and their geometry (LPS).
+// The three spatial axes of a header and their geometry (LPS); a fourth, time axis gives steps.
 struct NrrdLayout {
   FileGeometry geometry;
   std::string note;
+  int64_t steps = 1;
 };
+
+// The time axis of a 4-D header, or -1: the last (slowest) axis, when four axes are longer than
+// 1 and the last has no space direction and kind time (or no kind to say otherwise). Files with
+// three long axes keep their old meaning (x, y and time read as a volume).
+int timeAxisOf(const NrrdHeader& h) {
+  const int last = h.dimension - 1;
+  if (h.dimension < 4 || h.sizes[std::size_t(last)] <= 1) return -1;
+  int longAxes = 0;
+  for (int64_t s : h.sizes)
+    longAxes += s > 1 ? 1 : 0;
+  if (longAxes < 4) return -1;
+  const std::string kind = last < int(h.kinds.size()) ? h.kinds[std::size_t(last)] : "";
+  const bool directed = !h.spaceDirections.empty() && int(h.spaceDirections.size()) > last &&
+                        h.spaceDirections[std::size_t(last)].has_value();
+  if (directed) return -1;
+  if (kind == "time" || kind.empty() || kind == "???" || kind == "none" || kind == "domain")
+    return last;
+  return -1;
+}
 
 NrrdLayout layoutOf(const NrrdHeader& h, const std::string& file) {
   for (int64_t s : h.sizes) {
@@ -283,8 +304,10 @@ NrrdLayout layoutOf(const NrrdHeader& h, const std::string& file) {
   }
   // Spatial axes: those with a direction (or, without directions, every axis whose kind is
   // spatial); a non-spatial axis longer than 1 means more than one value per voxel.
+  const int timeAxis = timeAxisOf(h);
   std::vector<int> axes;
   for (int a = 0; a < h.dimension; ++a) {
+    if (a == timeAxis) continue;
     bool spatial = haveDirs ? bool(h.spaceDirections[a]) : true;
     if (!haveDirs && a < int(h.kinds.size())) {
       const std::string& k = h.kinds[a];
@@ -314,6 +337,7 @@ NrrdLayout layoutOf(const NrrdHeader& h, const std::string& file) {
     }
   }
   NrrdLayout out;
+  if (timeAxis >= 0) out.steps = h.sizes[std::size_t(timeAxis)];
   FileGeometry& g = out.geometry;
   int64_t d[3] = {1, 1, 1};
   for (std::size_t i = 0; i < axes.size(); ++i)
@@ -399,6 +423,22 @@ NrrdLayout layoutOf(const NrrdHeader& h, const std::string& file) {
   return out;
 }
 
+// Geometry, type and byte order of a header (one step of a 4-D file).
+VolumeSpec specOf(const NrrdHeader& h, const NrrdLayout& layout, const std::string& file) {
+  VolumeSpec spec;
+  spec.geometry = layout.geometry;
+  spec.stored = *h.type;
+  spec.dimsField = "sizes";
+  if (storedSize(spec.stored) > 1 && !h.endian &&
+      (h.encoding == NrrdHeader::Encoding::Raw || h.encoding == NrrdHeader::Encoding::Gzip)) {
+    throwBadInput(file, "endian",
+                  "little or big (required for " + std::string(storedName(spec.stored)) + ")",
+                  "no endian field");
+  }
+  spec.endian = h.endian.value_or(Endian::Little);
+  return spec;
+}
+
 struct DataPart {
   std::shared_ptr<MappedFile> file;
   std::size_t offset;  // after line skip (and byte skip for raw)
@@ -412,20 +452,15 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   const NrrdHeader h = parseNrrdHeader(text, ctx.path);
   const NrrdLayout layout = layoutOf(h, ctx.path);
+  if (layout.steps > 1) {
+    // From a file, loadVolume reads one step (time_steps.h); memory input stays 3-D.
+    throwBadInput(ctx.path, "sizes", "a 3D volume (4-D files are read a step at a time)",
+                  std::to_string(layout.steps) + " time steps");
+  }
   if (!layout.note.empty()) ctx.note(layout.note);
 
-  VolumeSpec spec;
-  spec.geometry = layout.geometry;
-  spec.stored = *h.type;
-  spec.dimsField = "sizes";
+  VolumeSpec spec = specOf(h, layout, ctx.path);
   const std::size_t vs = storedSize(spec.stored);
-  if (vs > 1 && !h.endian &&
-      (h.encoding == NrrdHeader::Encoding::Raw || h.encoding == NrrdHeader::Encoding::Gzip)) {
-    throwBadInput(ctx.path, "endian",
-                  "little or big (required for " + std::string(storedName(spec.stored)) + ")",
-                  "no endian field");
-  }
-  spec.endian = h.endian.value_or(Endian::Little);
   const int64_t dimsArr[3] = {spec.geometry.dims.x, spec.geometry.dims.y, spec.geometry.dims.z};
   checkDims(ctx.path, "sizes", dimsArr, 3);
 
@@ -569,6 +604,59 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     progressBase += part.file->size();
   }
   return builder.finish();
+}
+
+std::optional<TimeStepLayout> probeNrrdSteps(std::span<const std::byte> header, uint64_t fileSize,
+                                             const LoadContext& ctx) {
+  const std::string_view text(reinterpret_cast<const char*>(header.data()), header.size());
+  NrrdHeader h;
+  try {
+    h = parseNrrdHeader(text, ctx.path);
+  } catch (const Error&) {
+    if (header.size() < fileSize) return std::nullopt;  // a header beyond the prefix: the reader's
+    throw;
+  }
+  const NrrdLayout layout = layoutOf(h, ctx.path);
+  if (layout.steps <= 1) return std::nullopt;
+  if (!layout.note.empty()) ctx.note(layout.note);
+  TimeStepLayout t;
+  t.format = "nrrd";
+  t.steps = layout.steps;
+  t.spec = specOf(h, layout, ctx.path);
+  const bool gzip = h.encoding == NrrdHeader::Encoding::Gzip;
+  if (!gzip && h.encoding != NrrdHeader::Encoding::Raw) {
+    throwBadInput(ctx.path, "encoding", "raw or gzip in a 4-D file (read a step at a time)",
+                  h.encoding == NrrdHeader::Encoding::Ascii ? "ascii" : "hex");
+  }
+  if (h.lineSkip > 0) {
+    throwBadInput(ctx.path, "line skip", "0 in a 4-D file", std::to_string(h.lineSkip));
+  }
+  if (gzip && h.byteSkip == -1) {
+    throwBadInput(ctx.path, "byte skip", "a count >= 0 with gzip encoding", "-1");
+  }
+  t.deflated = gzip;
+  if (h.detached) {
+    for (const auto& name : h.dataFiles)
+      t.parts.push_back({ctx.resolve(name, "data file"), 0});
+  } else {
+    if (!h.blankLineFound) {
+      throwBadInput(ctx.path, "header", "a blank line before the attached data",
+                    "the file ending in the header");
+    }
+    t.parts.push_back({ctx.path, h.headerEnd});
+  }
+  for (auto& part : t.parts) {
+    if (gzip) {
+      t.skipDecoded = uint64_t(h.byteSkip);
+    } else if (h.byteSkip == -1) {  // the data ends the file
+      const uint64_t size = inputFileSize(part.path, "data file");
+      part.offset = size - std::min(size, t.partBytes());
+    } else {
+      part.offset += uint64_t(h.byteSkip);
+    }
+  }
+  checkTimeStepLayout(t, ctx.path);
+  return t;
 }
 
 }  // namespace volcast::io

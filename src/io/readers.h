@@ -33,6 +33,9 @@ Volume readDicomZip(const std::shared_ptr<MappedFile>& zip, const LoadContext& c
 Volume readTiff(const std::string& path, const LoadContext& ctx);
 Volume readVdb(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
 
+// The format a file name's extension names ("nrrd", "raw", "vtkjs" for .json, ...), or empty.
+std::string formatOfExtension(const std::string& path);
+
 // Reads a format from memory: detached files are refused, no progress bar. For fuzzing and
 // for tests of malformed input.
 Volume readFromMemory(const std::string& format, std::span<const std::byte> bytes,

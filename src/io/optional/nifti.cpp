@@ -12,6 +12,7 @@
 #include "io/readers.h"
 #include "io/streams.h"
 #include "io/text_fields.h"
+#include "io/time_steps.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
 
@@ -160,32 +161,21 @@ CheckedHeader checkHeader(const unsigned char* h, std::size_t n, const std::stri
   return c;
 }
 
-}  // namespace
-
-Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
-  const std::string& file = ctx.path;
-  const auto bytes = f->bytes();
-  const bool gz = bytes.size() >= 2 && bytes[0] == std::byte{0x1f} && bytes[1] == std::byte{0x8b};
-  unsigned char h[540]{};
-  std::size_t got;
-  std::unique_ptr<ByteReader> reader;
-  if (gz) {
-    reader = std::make_unique<InflateReader>(bytes, file, "gzip data");
-  } else {
-    reader = std::make_unique<SpanReader>(bytes);
-  }
-  got = reader->read(reinterpret_cast<std::byte*>(h), 348);
-  if (got == 348) {
-    int32_t size;
-    std::memcpy(&size, h, 4);
-    if (size == 540 || int32_t(__builtin_bswap32(uint32_t(size))) == 540) {
-      got += reader->read(reinterpret_cast<std::byte*>(h) + 348, 540 - 348);  // NIfTI-2
-    }
-  }
-  const CheckedHeader c2 = checkHeader(h, got, file);
-
-  nifti_set_debug_level(0);  // our own messages instead of nifticlib's stderr
+// A checked header, nifticlib's view of it and one 3-D volume's spec (geometry, type, scaling).
+struct NiftiParsed {
+  CheckedHeader c;
   NimPtr nim;
+  VolumeSpec spec;
+  int64_t extra = 1;  // volumes beyond the first three axes: dim[4] x ... x dim[dim[0]]
+};
+
+NiftiParsed parseNifti(const unsigned char* h, std::size_t got, const LoadContext& ctx) {
+  const std::string& file = ctx.path;
+  NiftiParsed p;
+  p.c = checkHeader(h, got, file);
+  const CheckedHeader& c2 = p.c;
+  nifti_set_debug_level(0);  // our own messages instead of nifticlib's stderr
+  NimPtr& nim = p.nim;
   if (c2.version == 1) {
     nifti_1_header n1;
     std::memcpy(&n1, h, sizeof n1);
@@ -197,16 +187,14 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   }
   if (!nim) throwBadInput(file, "header", "a header nifticlib accepts", "one it rejects");
 
-  VolumeSpec spec;
+  VolumeSpec& spec = p.spec;
   spec.stored = c2.stored;
   spec.dimsField = "dim";
   spec.endian = c2.swap ? Endian::Big : Endian::Little;  // relative to this little-endian host
   FileGeometry& g = spec.geometry;
   g.dims = {nim->nx, c2.dims[0] >= 2 ? nim->ny : 1, c2.dims[0] >= 3 ? nim->nz : 1};
-  int64_t extra = 1;
   for (int i = 4; i <= c2.dims[0]; ++i)
-    extra *= c2.dims[i];
-  if (extra > 1) ctx.note(std::to_string(extra) + " volumes (dim[4..]): the first one is read");
+    p.extra *= c2.dims[i];
   const nifti_dmat44* m = nim->sform_code > 0   ? &nim->sto_xyz
                           : nim->qform_code > 0 ? &nim->qto_xyz
                                                 : nullptr;
@@ -244,28 +232,70 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   if (std::isfinite(nim->scl_slope) && nim->scl_slope != 0 && std::isfinite(nim->scl_inter)) {
     spec.scaling = {nim->scl_slope, nim->scl_inter};
   }
+  return p;
+}
+
+// Reads the header (348 bytes, or 540 for NIfTI-2) from the start of a file's (inflated) bytes.
+std::size_t readHeaderBytes(ByteReader& reader, unsigned char (&h)[540]) {
+  std::size_t got = reader.read(reinterpret_cast<std::byte*>(h), 348);
+  if (got == 348) {
+    int32_t size;
+    std::memcpy(&size, h, 4);
+    if (size == 540 || int32_t(__builtin_bswap32(uint32_t(size))) == 540) {
+      got += reader.read(reinterpret_cast<std::byte*>(h) + 348, 540 - 348);  // NIfTI-2
+    }
+  }
+  return got;
+}
+
+bool isGzip(std::span<const std::byte> b) {
+  return b.size() >= 2 && b[0] == std::byte{0x1f} && b[1] == std::byte{0x8b};
+}
+
+// The .img next to a .hdr (or .hdr.gz); empty when the file holds its own voxels.
+std::string pairedImage(const LoadContext& ctx) {
+  const std::string& file = ctx.path;
+  if (!ctx.allowExternalFiles || !(endsWithLower(file, ".hdr") || endsWithLower(file, ".hdr.gz")))
+    return "";
+  const std::string img = file.substr(0, file.size() - (endsWithLower(file, ".gz") ? 7 : 4));
+  for (const char* ext : {".img", ".img.gz", ".IMG"}) {
+    if (std::filesystem::exists(img + ext)) return img + ext;
+  }
+  throwBadInput(file, "image file", "a " + img + ".img next to the header", "none");
+}
+
+}  // namespace
+
+Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
+  const std::string& file = ctx.path;
+  const auto bytes = f->bytes();
+  const bool gz = isGzip(bytes);
+  unsigned char h[540]{};
+  std::unique_ptr<ByteReader> reader;
+  if (gz) {
+    reader = std::make_unique<InflateReader>(bytes, file, "gzip data");
+  } else {
+    reader = std::make_unique<SpanReader>(bytes);
+  }
+  const std::size_t got = readHeaderBytes(*reader, h);
+  NiftiParsed parsed = parseNifti(h, got, ctx);
+  const CheckedHeader& c2 = parsed.c;
+  VolumeSpec spec = parsed.spec;
+  const FileGeometry& g = spec.geometry;
+  if (parsed.extra > 1) {
+    ctx.note(std::to_string(parsed.extra) + " volumes (dim[4..]): the first one is read");
+  }
 
   // Where the voxels are: this file after vox_offset, or the .img next to a .hdr.
   std::shared_ptr<MappedFile> dataFile = f;
   std::unique_ptr<ByteReader> dataReader;
   bool dataGz = gz;
-  const bool pair =
-      ctx.allowExternalFiles && (endsWithLower(file, ".hdr") || endsWithLower(file, ".hdr.gz"));
+  const std::string image = pairedImage(ctx);
+  const bool pair = !image.empty();
   uint64_t skip = uint64_t(c2.voxOffset);
   if (pair) {
-    std::string img = file.substr(0, file.size() - (endsWithLower(file, ".gz") ? 7 : 4));
-    std::string chosen;
-    for (const char* ext : {".img", ".img.gz", ".IMG"}) {
-      if (std::filesystem::exists(img + ext)) {
-        chosen = img + ext;
-        break;
-      }
-    }
-    if (chosen.empty())
-      throwBadInput(file, "image file", "a " + img + ".img next to the header", "none");
-    dataFile = ctx.open(chosen, "image file");
-    const auto db = dataFile->bytes();
-    dataGz = db.size() >= 2 && db[0] == std::byte{0x1f} && db[1] == std::byte{0x8b};
+    dataFile = ctx.open(image, "image file");
+    dataGz = isGzip(dataFile->bytes());
   } else if (c2.voxOffset < (c2.version == 1 ? 348 : 540)) {
     throwBadInput(file, "vox_offset", "at least the header size in a single-file NIfTI",
                   std::to_string(c2.voxOffset));
@@ -304,6 +334,45 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   pumpVoxels(*dataReader, b.writer(), need, dataFile->name(), dataGz ? "gzip data" : "data",
              &progress);
   return b.finish();
+}
+
+std::optional<TimeStepLayout> probeNiftiSteps(std::span<const std::byte> header, uint64_t,
+                                              const LoadContext& ctx) {
+  const bool gz = isGzip(header);
+  std::unique_ptr<ByteReader> reader;
+  if (gz) {
+    reader = std::make_unique<InflateReader>(header, ctx.path, "gzip data");
+  } else {
+    reader = std::make_unique<SpanReader>(header);
+  }
+  unsigned char h[540]{};
+  const std::size_t got = readHeaderBytes(*reader, h);
+  const CheckedHeader c = checkHeader(h, got, ctx.path);
+  // A time series: dim[4] > 1 and nothing beyond (dim[5..7] are vector components and the like,
+  // whose first volume the 3-D reader takes).
+  if (c.dims[0] < 4 || c.dims[4] <= 1) return std::nullopt;
+  for (int i = 5; i <= c.dims[0]; ++i)
+    if (c.dims[i] > 1) return std::nullopt;
+  NiftiParsed parsed = parseNifti(h, got, ctx);
+  TimeStepLayout t;
+  t.format = "nifti";
+  t.steps = c.dims[4];
+  t.spec = parsed.spec;
+  const std::string image = pairedImage(ctx);
+  if (image.empty() && c.voxOffset < (c.version == 1 ? 348 : 540)) {
+    throwBadInput(ctx.path, "vox_offset", "at least the header size in a single-file NIfTI",
+                  std::to_string(c.voxOffset));
+  }
+  const std::string data = image.empty() ? ctx.path : image;
+  t.deflated = image.empty() ? gz : isGzip(MappedFile::openPrefix(image, 2)->bytes());
+  if (t.deflated) {
+    t.parts.push_back({data, 0});
+    t.skipDecoded = uint64_t(c.voxOffset);
+  } else {
+    t.parts.push_back({data, uint64_t(c.voxOffset)});
+  }
+  checkTimeStepLayout(t, ctx.path);
+  return t;
 }
 
 }  // namespace volcast::io
