@@ -1,13 +1,16 @@
 // volcast info: what a volume file holds — geometry, voxel type, value statistics, histogram,
-// memory and how empty it is (the fraction of voxels at or below a threshold).
+// memory and how empty it is (the fraction of voxels at or below a threshold); for a series,
+// the step count and every step's value range.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "commands.h"
+#include "series_source.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
+#include "volcast/progress.h"
 #include "volume_source.h"
 
 namespace volcast::cli {
@@ -16,6 +19,7 @@ namespace {
 
 struct InfoArgs {
   VolumeSourceArgs source;
+  int64_t time = 0;  // a series: the step summarised in full
   double threshold = std::nan("");
   int bins = 16;
   bool json = false, formats = false;
@@ -45,21 +49,61 @@ int printFormats() {
   return 0;
 }
 
+// A series' steps and each one's value range (every step is read, one at a time).
+struct StepRanges {
+  std::vector<ValueRange> ranges;
+  std::vector<std::string> names;
+};
+
+StepRanges readStepRanges(const SourceSteps& steps, bool quiet) {
+  StepRanges out;
+  if (steps.size() < 2) return out;
+  ProgressBar bar = ProgressBar::onStderr("reading steps", uint64_t(steps.size()), !quiet, "steps");
+  for (int64_t t = 0; t < steps.size(); ++t) {
+    out.ranges.push_back(steps.load(t, false)->valueRange());
+    out.names.push_back(steps.name(t));
+    bar.update(uint64_t(t + 1));
+  }
+  return out;
+}
+
+void printStepsText(const SourceSteps& steps, const StepRanges& r) {
+  if (r.ranges.empty()) return;
+  const bool fourD = steps.kind().rfind("4-D", 0) == 0;
+  std::printf("steps        %lld  (%s)\n", (long long)steps.size(), steps.kind().c_str());
+  std::printf("  %6s  %14s  %14s%s\n", "step", "min", "max", fourD ? "" : "  file");
+  for (std::size_t t = 0; t < r.ranges.size(); ++t) {
+    std::printf("  %6zu  %14.6g  %14.6g%s%s\n", t, r.ranges[t].min, r.ranges[t].max,
+                fourD ? "" : "  ", fourD ? "" : r.names[t].c_str());
+  }
+}
+
+void printStepsJson(const SourceSteps& steps, const StepRanges& r) {
+  std::printf(" \"steps\": %lld, \"series\": \"%s\", \"step_ranges\": [", (long long)steps.size(),
+              steps.kind().c_str());
+  for (std::size_t t = 0; t < r.ranges.size(); ++t)
+    std::printf("%s[%.17g, %.17g]", t ? ", " : "", r.ranges[t].min, r.ranges[t].max);
+  std::printf("],\n");
+}
+
 int runInfo(const InfoArgs& a) {
   if (a.formats) return printFormats();
   const auto t0 = std::chrono::steady_clock::now();
+  const SourceSteps steps = SourceSteps::open(a.source);
   uint64_t replaced = 0;  // NaN/Inf voxels, replaced at load (the summary sees none)
-  std::shared_ptr<Volume> v = loadVolumeSource(a.source, &replaced);
+  std::shared_ptr<Volume> v = steps.load(steps.checkedStep(a.time, "--time"), true, &replaced);
   const double loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const StepRanges ranges = readStepRanges(steps, a.source.quiet);
   VolumeSummary s = summarizeVolume(
       *v, a.bins, std::isnan(a.threshold) ? std::nullopt : std::optional<double>(a.threshold));
   s.nonFinite += replaced;
   const Dims d = v->dims();
   LoadOptions detectOptions;
   if (!a.source.format.empty()) detectOptions.format = a.source.format;
-  const std::string format =
-      a.source.file.empty() ? "demo phantom" : detectVolumeFormat(a.source.file, detectOptions);
+  const std::string format = a.source.file.empty()
+                                 ? "demo phantom"
+                                 : detectVolumeFormat(steps.file(a.time), detectOptions);
   const std::string orient = orientationCode(v->direction);
   if (a.json) {
     std::printf(
@@ -83,8 +127,10 @@ int runInfo(const InfoArgs& a) {
     std::printf(" \"histogram\": [");
     for (std::size_t i = 0; i < s.histogram.size(); ++i)
       std::printf("%s%llu", i ? ", " : "", (unsigned long long)s.histogram[i]);
+    std::printf("],\n");
+    printStepsJson(steps, ranges);
     std::printf(
-        "],\n \"bytes\": %llu, \"threshold\": %.9g, \"fraction_below\": %.9g, "
+        " \"bytes\": %llu, \"threshold\": %.9g, \"fraction_below\": %.9g, "
         "\"non_finite\": %llu, \"load_ms\": %.1f}\n",
         (unsigned long long)v->byteSize(), s.threshold, s.fractionBelow,
         (unsigned long long)s.nonFinite, loadMs);
@@ -127,6 +173,7 @@ int runInfo(const InfoArgs& a) {
   std::printf("empty        %.1f%% of voxels <= %.6g%s\n", 100.0 * s.fractionBelow, s.threshold,
               std::isnan(a.threshold) ? " (min + 1% of the range)" : "");
   std::printf("load time    %.1f ms\n", loadMs);
+  printStepsText(steps, ranges);
   return 0;
 }
 
@@ -134,7 +181,10 @@ void addInfoCommand(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd = app.add_subcommand(
       "info", "Describe a volume: dims, type, spacing, orientation, values, emptiness");
-  addVolumeSourceOptions(*cmd, args->source);
+  addSeriesSourceOptions(*cmd, args->source);
+  cmd->add_option("--time", args->time,
+                  "A series: the step summarised in full (every step's range is listed)")
+      ->capture_default_str();
   cmd->add_option("--threshold", args->threshold,
                   "Emptiness threshold in stored units (default: min + 1% of the range)");
   cmd->add_option("--bins", args->bins, "Histogram bins")
@@ -142,6 +192,7 @@ void addInfoCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
   cmd->add_flag("--formats", args->formats, "List the supported formats and exit");
+  addQuietFlag(*cmd, args->source.quiet);
   cmd->callback([&action, args] { action = [args] { return runInfo(*args); }; });
 }
 
