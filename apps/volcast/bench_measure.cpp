@@ -1,5 +1,7 @@
 #include "bench_measure.h"
 
+#include "volcast/progress.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -60,7 +62,10 @@ BenchResult measureCase(Renderer& r, const BenchCase& c, int warmup, int frames,
     };
     std::vector<Frame> timed;
     Image image;
+    ProgressBar bar = ProgressBar::onStderr("bench " + c.dataset + " " + c.variant,
+                                            uint64_t(warmup + frames), c.progress, "frames");
     for (int i = 0; i < warmup + frames; ++i) {
+      bar.update(uint64_t(i));
       RenderStats st;
       const auto t0 = std::chrono::steady_clock::now();
       image = r.render(c.camera, c.tf, c.options, &st);

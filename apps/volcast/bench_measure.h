@@ -19,6 +19,7 @@ struct BenchCase {
   TransferFunction tf;
   Camera camera;
   RenderOptions options;
+  bool progress = false;  // a bar over the case's frames on a terminal (bench without --quiet)
 };
 
 struct BenchResult {

@@ -29,6 +29,7 @@
 #include "volcast/output_file.h"
 #include "volcast/phantom.h"
 #include "volcast/renderer.h"
+#include "volume_source.h"
 
 namespace volcast::cli {
 
@@ -42,7 +43,7 @@ struct BenchArgs {
   int image = 1024;
   int maxVolume = 1024, maxScreen = 4096;
   double timeLimit = 300;
-  bool noProcedural = false;
+  bool noProcedural = false, quiet = false;
   std::string command;
 };
 
@@ -203,6 +204,7 @@ struct Bench {
                 TransferFunction::fromSpec(d.tf),
                 cameraFor(*d.volume),
                 variantOptions(o, variant)};
+    c.progress = !a.quiet;
     if (!gpu) {
       BenchResult r;
       r.dataset = d.name;
@@ -307,6 +309,7 @@ struct Bench {
                   TransferFunction::fromSpec(d.tf),
                   cameraFor(*d.volume),
                   baseOptions(side, side)};
+      c.progress = !a.quiet;
       cpu->setVolume(d.volume);
       c.variant = "cpu/none";
       const BenchResult cn = measureCase(*cpu, c, 1, a.cpuFrames);
@@ -529,6 +532,7 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--warmup", args->warmup, "Untimed frames first")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
+  addQuietFlag(*cmd, args->quiet);
   cmd->add_option("--image", args->image, "Image side for the per-dataset experiments")
       ->check(CLI::Range(1, 16384))
       ->capture_default_str();

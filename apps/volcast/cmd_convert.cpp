@@ -35,7 +35,7 @@ int runConvert(const ConvertArgs& a) {
   checkOutputs();
   std::shared_ptr<Volume> v = loadVolumeSource(a.source);
   checkOutputs();
-  writeNrrd(a.output, *v, encoding);
+  writeNrrd(a.output, *v, encoding, !a.source.quiet);
   const Dims d = v->dims();
   std::printf("wrote %s\n  %lldx%lldx%lld %s, %s encoding\n",
               std::filesystem::absolute(a.output).string().c_str(), (long long)d.x, (long long)d.y,
@@ -52,6 +52,7 @@ void addConvertCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--encoding", args->encoding, "raw | gzip")
       ->check(CLI::IsMember({"raw", "gzip"}))
       ->capture_default_str();
+  addQuietFlag(*cmd, args->source.quiet);
   cmd->callback([&action, args] { action = [args] { return runConvert(*args); }; });
 }
 

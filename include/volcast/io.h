@@ -69,10 +69,11 @@ std::vector<FormatSupport> volumeFormats();
 
 // NRRD output (attached .nrrd, or .nhdr with a detached .raw / .raw.gz next to it), LPS space
 // directions and origin from the volume's geometry.
-// Written atomically (output_file.h); never over a file that was read.
+// Written atomically (output_file.h); never over a file that was read. progress: a bar on stderr
+// while it writes (a terminal only, slow writes only).
 enum class NrrdEncoding { Raw, Gzip };
 void writeNrrd(const std::string& path, const Volume& volume,
-               NrrdEncoding encoding = NrrdEncoding::Gzip);
+               NrrdEncoding encoding = NrrdEncoding::Gzip, bool progress = false);
 // The files writeNrrd would write: path, and for a .nhdr its detached data file.
 std::vector<std::string> nrrdOutputFiles(const std::string& path,
                                          NrrdEncoding encoding = NrrdEncoding::Gzip);

@@ -11,6 +11,7 @@
 #include "volcast/error.h"
 #include "volcast/io.h"
 #include "volcast/output_file.h"
+#include "volcast/progress.h"
 
 namespace volcast {
 
@@ -62,11 +63,18 @@ std::string headerText(const Volume& v, NrrdEncoding enc, const std::string& dat
 }
 
 // Voxels are little-endian in memory on every host volcast runs on (x86-64, aarch64).
-void writeVoxels(AtomicOutput& out, const Volume& v, NrrdEncoding enc) {
+void writeVoxels(AtomicOutput& out, const Volume& v, NrrdEncoding enc, bool showProgress) {
   const auto* data = reinterpret_cast<const unsigned char*>(v.data());
   const uint64_t total = v.byteSize();
+  ProgressBar progress = ProgressBar::onStderr(
+      "writing " + std::filesystem::path(out.path()).filename().string(), total, showProgress);
   if (enc == NrrdEncoding::Raw) {
-    out.write(data, std::size_t(total));
+    for (uint64_t pos = 0; pos < total;) {
+      const uint64_t chunk = std::min<uint64_t>(total - pos, 1u << 26);
+      out.write(data + pos, std::size_t(chunk));
+      pos += chunk;
+      progress.update(pos);
+    }
     return;
   }
   z_stream z{};
@@ -77,7 +85,8 @@ void writeVoxels(AtomicOutput& out, const Volume& v, NrrdEncoding enc) {
   uint64_t pos = 0;
   int flush = Z_NO_FLUSH;
   do {
-    const uint64_t chunk = std::min<uint64_t>(total - pos, 1u << 26);
+    progress.update(pos);
+    const uint64_t chunk = std::min<uint64_t>(total - pos, 1u << 22);
     z.next_in = const_cast<unsigned char*>(data + pos);
     z.avail_in = uInt(chunk);
     pos += chunk;
@@ -113,19 +122,19 @@ std::vector<std::string> nrrdOutputFiles(const std::string& path, NrrdEncoding e
   return {path, (std::filesystem::path(path).parent_path() / detachedName(path, enc)).string()};
 }
 
-void writeNrrd(const std::string& path, const Volume& v, NrrdEncoding enc) {
+void writeNrrd(const std::string& path, const Volume& v, NrrdEncoding enc, bool progress) {
   if (v.empty()) throw Error(ErrorKind::Usage, path + ": cannot write an empty volume");
   const std::vector<std::string> files = nrrdOutputFiles(path, enc);
   AtomicOutput header(files[0], "output");
   if (files.size() == 1) {
     const std::string text = headerText(v, enc, "");
     header.write(text.data(), text.size());
-    writeVoxels(header, v, enc);
+    writeVoxels(header, v, enc, progress);
     header.commit();
     return;
   }
   AtomicOutput data(files[1], "output data file");
-  writeVoxels(data, v, enc);
+  writeVoxels(data, v, enc, progress);
   const std::string text = headerText(v, enc, detachedName(path, enc));
   header.write(text.data(), text.size());
   data.commit();
