@@ -83,6 +83,19 @@ else()
   list(APPEND VOLCAST_IO_FORMATS_OFF "OpenVDB (install libopenvdb-dev)")
 endif()
 
+# Movies (volcast animate): MP4 through FFmpeg's libraries (libavcodec-dev, libavformat-dev,
+# libswscale-dev, libavutil-dev). GLOBAL: the tests decode the movies with the same libraries.
+if(PkgConfig_FOUND)
+  pkg_check_modules(VOLCAST_FFMPEG QUIET IMPORTED_TARGET GLOBAL libavcodec libavformat libswscale
+                    libavutil)
+endif()
+if(VOLCAST_FFMPEG_FOUND)
+  _volcast_io_use(video.cpp VOLCAST_WITH_VIDEO "MP4 movies (FFmpeg)" PkgConfig::VOLCAST_FFMPEG)
+else()
+  list(APPEND VOLCAST_IO_FORMATS_OFF
+       "MP4 movies: animate writes PNG sequences only (install libavcodec-dev libavformat-dev libswscale-dev libavutil-dev)")
+endif()
+
 string(REPLACE ";" ", " _on "${VOLCAST_IO_FORMATS_ON}")
 string(REPLACE ";" ", " _off "${VOLCAST_IO_FORMATS_OFF}")
 message(STATUS "volcast: optional I/O on: ${_on}")
