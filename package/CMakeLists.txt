@@ -9,7 +9,7 @@ include(CMakePackageConfigHelpers)
 # function is kept); linking volcast_api brings the rest (backends, accel) and the dependencies.
 add_library(volcast_shared SHARED libvolcast.cpp $<TARGET_OBJECTS:volcast_api>
             $<TARGET_OBJECTS:volcast_model> $<TARGET_OBJECTS:volcast_io>
-            $<TARGET_OBJECTS:volcast_series>)
+            $<TARGET_OBJECTS:volcast_series> $<TARGET_OBJECTS:volcast_animate>)
 target_link_libraries(volcast_shared PRIVATE volcast_api volcast_warnings)
 target_include_directories(volcast_shared PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

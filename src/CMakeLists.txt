@@ -81,3 +81,10 @@ target_link_libraries(volcast_series PUBLIC volcast_model volcast_io PRIVATE Thr
                       volcast_warnings)
 target_link_libraries(volcast_api PUBLIC volcast_series)
 
+# animate: a movie's timeline (camera paths, time ranges, TF keyframes; the JSON script). On
+# model only; part of volcast::volcast.
+file(GLOB VOLCAST_ANIMATE_SOURCES CONFIGURE_DEPENDS animate/*.cpp)
+add_library(volcast_animate STATIC ${VOLCAST_ANIMATE_SOURCES})
+target_link_libraries(volcast_animate PUBLIC volcast_model PRIVATE nlohmann_json::nlohmann_json
+                      volcast_warnings)
+target_link_libraries(volcast_api PUBLIC volcast_animate)
