@@ -96,11 +96,18 @@ AtomicOutput::AtomicOutput(const std::string& path, const std::string& flag)
     name += target.filename().string() + ".volcast-tmp-" + std::to_string(::getpid()) + "-" +
             std::to_string(counter++);
     temp_ = (target.parent_path() / name).string();
+    // Registered before it exists: a signal between creating and registering the file would
+    // leave it behind (unlinking a name not yet created is harmless).
+    slot_ = detail::registerTempFile(temp_.c_str());
     fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
+    if (fd >= 0) break;
+    const int err = errno;
+    detail::unregisterTempFile(slot_);
+    slot_ = -1;
+    errno = err;
+    if (err != EEXIST) break;
   }
   if (fd < 0) cannotWrite(flag, path, std::strerror(errno));
-  slot_ = detail::registerTempFile(temp_.c_str());
   if (replacing) ::fchmod(fd, old.st_mode & 07777);  // keep the replaced file's permissions
   file_ = ::fdopen(fd, "wb");
   if (!file_) {
