@@ -19,6 +19,11 @@ target_compile_definitions(volcast_tests PRIVATE
   VOLCAST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden/images"
   VOLCAST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 add_dependencies(volcast_tests volcast_cli)
+# The movie tests decode what animate wrote with the same FFmpeg libraries (when found).
+if(TARGET PkgConfig::VOLCAST_FFMPEG)
+  target_link_libraries(volcast_tests PRIVATE PkgConfig::VOLCAST_FFMPEG)
+  target_compile_definitions(volcast_tests PRIVATE VOLCAST_TEST_VIDEO=1)
+endif()
 gtest_discover_tests(volcast_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600)
 
