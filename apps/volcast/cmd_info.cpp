@@ -55,9 +55,13 @@ struct StepRanges {
   std::vector<std::string> names;
 };
 
-StepRanges readStepRanges(const SourceSteps& steps, bool quiet) {
+StepRanges readStepRanges(const SourceSteps& steps, const Volume& only, bool quiet) {
   StepRanges out;
-  if (steps.size() < 2) return out;
+  if (steps.size() < 2) {  // one volume: its own range (already read)
+    out.ranges.push_back(only.valueRange());
+    out.names.push_back(only.source);
+    return out;
+  }
   ProgressBar bar = ProgressBar::onStderr("reading steps", uint64_t(steps.size()), !quiet, "steps");
   for (int64_t t = 0; t < steps.size(); ++t) {
     out.ranges.push_back(steps.load(t, false)->valueRange());
@@ -68,7 +72,7 @@ StepRanges readStepRanges(const SourceSteps& steps, bool quiet) {
 }
 
 void printStepsText(const SourceSteps& steps, const StepRanges& r) {
-  if (r.ranges.empty()) return;
+  if (steps.size() < 2) return;
   const bool fourD = steps.kind().rfind("4-D", 0) == 0;
   std::printf("steps        %lld  (%s)\n", (long long)steps.size(), steps.kind().c_str());
   std::printf("  %6s  %14s  %14s%s\n", "step", "min", "max", fourD ? "" : "  file");
@@ -94,7 +98,7 @@ int runInfo(const InfoArgs& a) {
   std::shared_ptr<Volume> v = steps.load(steps.checkedStep(a.time, "--time"), true, &replaced);
   const double loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  const StepRanges ranges = readStepRanges(steps, a.source.quiet);
+  const StepRanges ranges = readStepRanges(steps, *v, a.source.quiet);
   VolumeSummary s = summarizeVolume(
       *v, a.bins, std::isnan(a.threshold) ? std::nullopt : std::optional<double>(a.threshold));
   s.nonFinite += replaced;

@@ -21,7 +21,7 @@ std::pair<std::size_t, double> bracket(const std::vector<Key>& keys, double f) {
 }
 
 void checkStep(int64_t step, int64_t steps, const std::string& what) {
-  if (step >= steps) {
+  if (step < 0 || step >= steps) {
     throw Error(ErrorKind::Usage, what + ": expected time steps 0 to " + std::to_string(steps - 1) +
                                       ", found " + std::to_string(step));
   }
@@ -38,6 +38,7 @@ AnimationPlan::AnimationPlan(const AnimationSpec& spec, int64_t steps, const Orb
   if (spec.time && spec.timeRange) {
     throw Error(ErrorKind::Usage, "time: one step or a range, not both");
   }
+  if (steps < 1) throw Error(ErrorKind::Usage, "animation: a series of at least one step");
   if (spec.time) {
     checkStep(*spec.time, steps, "time");
     first_ = last_ = *spec.time;
@@ -53,6 +54,12 @@ AnimationPlan::AnimationPlan(const AnimationSpec& spec, int64_t steps, const Orb
   const int64_t span = std::abs(last_ - first_) + 1;
   frames_ = spec.frames.value_or(span > 1 ? span : 60);
   fps_ = spec.fps.value_or(24.0);
+  // The flags and the script check these as they read them; library callers get the same.
+  checkFrameCount(double(frames_), ErrorKind::Usage, "frames");
+  checkFps(fps_, ErrorKind::Usage, "fps");
+  if (spec.turntableDegrees) checkFinite(*spec.turntableDegrees, ErrorKind::Usage, "turntable");
+  checkOrbitKeys(spec.orbit, ErrorKind::Usage, "orbit keys");
+  checkTfKeys(spec.tfKeys, ErrorKind::Usage, "tf keys");
   if (!tf_.window) throw Error(ErrorKind::Usage, "animation: the base TF needs its window");
 }
 

@@ -54,6 +54,9 @@ TEST(Animation, ASeriesPlaysEveryStepByDefaultAndRangesSpreadOverTheFrames) {
   beyond.time = 5;
   EXPECT_THROW(AnimationPlan(beyond, 5, kCamera, tf), Error);
   EXPECT_EQ(AnimationPlan(AnimationSpec{}, 1, kCamera, tf).frames(), 60);
+  AnimationSpec none;
+  none.frames = 0;  // library callers get the flags' checks
+  EXPECT_THROW(AnimationPlan(none, 5, kCamera, tf), Error);
 }
 
 TEST(Animation, OrbitKeysAreLinearBetweenAndHeldOutside) {
