@@ -35,7 +35,7 @@ cd tests/e2e
 npm ci --no-audit --no-fund --loglevel=error
 export VOLCAST_BIN_DIR="$build/bin"
 node --test --test-concurrency=1 --test-reporter=spec \
-  viewer.test.mjs robustness.test.mjs load.test.mjs latency.test.mjs
+  viewer.test.mjs series.test.mjs robustness.test.mjs load.test.mjs latency.test.mjs
 
 # The same hostile input, and a shorter load, against the sanitizer build (quarantine off so
 # its RSS means what it says; any finding aborts the server and fails its exit-code check).

@@ -266,3 +266,34 @@ TEST(WebProtocol, ErrorJsonSurvivesBytesThatAreNotUtf8) {
 
 }  // namespace
 }  // namespace volcast::web
+
+namespace volcast::web {
+namespace {
+
+TEST(WebProtocol, TimeIsAStepOfTheServedSeries) {
+  Limits series;
+  series.timeSteps = 4;
+  EXPECT_EQ(*parseClientMessage(R"({"type": "update", "time": 3})", series).update.time, 3);
+  EXPECT_FALSE(parseClientMessage(R"({"type": "update"})", series).update.time);
+  for (const char* bad :
+       {R"({"type": "update", "time": 4})", R"({"type": "update", "time": -1})",
+        R"({"type": "update", "time": 1.5})", R"({"type": "update", "time": "2"})"}) {
+    try {
+      parseClientMessage(bad, series);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("time: expected a step 0 .. 3"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(parseClientMessage(R"({"type": "update", "time": 1})", Limits{}), Error)
+      << "one volume: only step 0";
+  ViewState s;
+  s.time = 2;
+  ViewState back;
+  applyUpdate(back, parseClientMessage(stateJson(s), series).update);
+  EXPECT_EQ(back.time, 2);
+}
+
+}  // namespace
+}  // namespace volcast::web

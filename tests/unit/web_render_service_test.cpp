@@ -271,3 +271,48 @@ TEST(WebRenderService, NothingReachesARemovedClientAndRefusedUpdatesThrow) {
 
 }  // namespace
 }  // namespace volcast::web
+
+namespace volcast::web {
+namespace {
+
+// A series served: each client's time picks its step (read and prepared by the prefetch
+// thread), and the final frame of step t is the direct render of that step.
+TEST(WebRenderService, ASeriesServesEachClientsStep) {
+  std::vector<std::shared_ptr<Volume>> steps;
+  for (uint32_t t = 0; t < 3; ++t)
+    steps.push_back(std::make_shared<Volume>(testing::sparseBlobs(24, 3, 7 + t)));
+  TimeSeries series;
+  series.steps = 3;
+  series.load = [&steps](int64_t t) { return std::shared_ptr<const Volume>(steps[size_t(t)]); };
+  series.makeRenderer = [] { return Renderer::create(Backend::Cpu); };
+  RenderService service(steps[0], Renderer::create(Backend::Cpu), {}, series);
+  Sink sink;
+  ViewState view = smallView(40);
+  view.tf = std::make_shared<const TransferFunction>(TransferFunction::preset("cool-warm"));
+  const uint64_t id = service.addClient(view, sink.deliver(), sink.report());
+  auto finalAt = [](int64_t t) {
+    return
+        [t](const Received& r) { return r.header["final"].get<bool>() && r.header["time"] == t; };
+  };
+  auto direct = Renderer::create(Backend::Cpu);
+  for (int64_t t : {0, 2, 1}) {
+    ClientMessage m;
+    m.seq = uint64_t(t + 1);
+    m.update.time = t;
+    if (t != 0) service.update(id, m);
+    while (!sink.waitFor(finalAt(t), 20ms)) {
+      ASSERT_TRUE(sink.waitFor([](const Received&) { return true; }));
+      service.frameSent(id);
+    }
+    service.frameSent(id);
+    const Volume& v = *steps[size_t(t)];
+    direct->setVolume(steps[size_t(t)]);
+    view.time = t;
+    const Rgb8 expected =
+        toSrgb8(direct->render(makeCamera(v, view), *view.tf, makeOptions(v, view), nullptr));
+    EXPECT_EQ(decodePng(sink.waitFor(finalAt(t))->image).pixels, expected.pixels) << "step " << t;
+  }
+}
+
+}  // namespace
+}  // namespace volcast::web

@@ -1,8 +1,10 @@
-// volcast serve: the interactive viewer in the browser (HTTP + WebSocket on one port).
+// volcast serve: the interactive viewer in the browser (HTTP + WebSocket on one port), of one
+// volume or of a time series (FILE...: the page's time slider moves through its steps).
 #include <cstdio>
 #include <filesystem>
 
 #include "commands.h"
+#include "series_source.h"
 #include "server/http_server.h"
 #include "server/render_service.h"
 #include "volcast/error.h"
@@ -40,9 +42,23 @@ int runServe(const ServeArgs& a) {
   web::ViewState initial;
   initial.step = a.step;
   initial.tf = std::make_shared<const TransferFunction>(TransferFunction::fromSpec(a.tf));
-  std::unique_ptr<Renderer> renderer = Renderer::create(parseServeBackend(a.backend));
+  const Backend backend = parseServeBackend(a.backend);
+  std::unique_ptr<Renderer> renderer = Renderer::create(backend);
 
-  std::shared_ptr<Volume> volume = loadVolumeSource(a.source);
+  // One volume, or a series whose steps the viewers move through (its one TF window).
+  const auto steps = std::make_shared<const SourceSteps>(SourceSteps::open(a.source));
+  std::shared_ptr<Volume> volume = steps->load(0);
+  web::TimeSeries series;
+  if (steps->size() > 1) {
+    TransferFunction tf = *initial.tf;
+    tf.window = steps->window(tf);
+    initial.tf = std::make_shared<const TransferFunction>(tf);
+    series.steps = steps->size();
+    series.load = [steps](int64_t t) {
+      return std::shared_ptr<const Volume>(steps->load(t, false));
+    };
+    series.makeRenderer = [backend] { return Renderer::create(backend); };
+  }
   const Dims d = volume->dims();
   const std::string dims =
       std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
@@ -51,16 +67,19 @@ int runServe(const ServeArgs& a) {
   options.port = uint16_t(a.port);
   options.limits.maxSide = a.maxSide;
   options.limits.maxClients = a.maxClients;
+  options.limits.timeSteps = steps->size();
   options.log = !a.quiet;
   options.volumeName = a.source.file.empty()
                            ? "demo phantom (Shepp-Logan " + dims + ")"
                            : std::filesystem::path(a.source.file).filename().string();
+  if (steps->size() > 1) options.volumeName += ", " + std::to_string(steps->size()) + " steps";
   web::RenderSettings settings;
   settings.threads = a.threads;
   settings.interactiveTargetMs = a.interactiveMs;
   settings.refineDelayMs = a.refineMs;
   settings.ess = *ess;
-  auto service = std::make_shared<web::RenderService>(volume, std::move(renderer), settings);
+  auto service = std::make_shared<web::RenderService>(volume, std::move(renderer), settings,
+                                                      std::move(series));
   web::Server server(options, service, initial);
   std::printf("volcast serve: %s\n  volume %s, %s %s; backend %s (%s)\n  Ctrl-C stops it\n",
               server.url().c_str(), options.volumeName.c_str(), dims.c_str(),
@@ -76,7 +95,7 @@ void addServeCommand(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<ServeArgs>();
   CLI::App* cmd = app.add_subcommand(
       "serve", "Explore a volume in the browser: HTTP + WebSocket viewer on one port");
-  addVolumeSourceOptions(*cmd, args->source);
+  addSeriesSourceOptions(*cmd, args->source);
   cmd->add_option("--host", args->host,
                   "Address to listen on (default loopback only; 0.0.0.0 exposes it to the network)")
       ->capture_default_str();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace volcast::web {
 
@@ -16,6 +17,7 @@ struct Limits {
   double burstMessages = 200;         // bucket size
   int maxClients = 32;                // WebSocket sessions at once
   int maxQueuedTextMessages = 32;     // per client; further error notes are dropped
+  int64_t timeSteps = 1;              // steps of the served series: a client's time is below
 };
 
 }  // namespace volcast::web

@@ -121,7 +121,7 @@ ClientMessage parseClientMessage(std::string_view text, const Limits& limits) {
   json j = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) refuse("JSON", "a valid JSON document", "text that does not parse");
   if (!j.is_object()) refuse("message", "a JSON object", j.type_name());
-  onlyKeys(j, "", {"type", "seq", "interactive", "camera", "size", "render", "clip", "tf"});
+  onlyKeys(j, "", {"type", "seq", "interactive", "camera", "size", "render", "clip", "tf", "time"});
   if (!j.contains("type") || j["type"] != "update") {
     refuse("type", "\"update\"", j.contains("type") ? shown(j["type"]) : "nothing");
   }
@@ -155,6 +155,14 @@ ClientMessage parseClientMessage(std::string_view text, const Limits& limits) {
     if (c.contains("min")) u.clipMin = numbers<3>(c["min"], "clip.min", 0, 1);
     if (c.contains("max")) u.clipMax = numbers<3>(c["max"], "clip.max", 0, 1);
   }
+  if (j.contains("time")) {
+    const json& t = j["time"];
+    const int64_t steps = limits.timeSteps;
+    if (!t.is_number_integer() || t.get<int64_t>() < 0 || t.get<int64_t>() >= steps) {
+      refuse("time", "a step 0 .. " + std::to_string(steps - 1), shown(t));
+    }
+    u.time = t.get<int64_t>();
+  }
   if (j.contains("tf")) {
     const json& t = object(j, "tf", "tf");
     if (t.contains("points") && t["points"].is_array() &&
@@ -187,6 +195,7 @@ json stateObject(const ViewState& s) {
   if (s.iso) j["render"]["iso"] = *s.iso;
   j["clip"] = {{"min", s.clipMin}, {"max", s.clipMax}};
   if (s.tf) j["tf"] = json::parse(s.tf->toJson());
+  j["time"] = s.time;
   return j;
 }
 }  // namespace
@@ -226,7 +235,8 @@ std::string helloJson(const HelloInfo& info) {
                  {"maxSide", l.maxSide},
                  {"minSide", l.minSide},
                  {"maxTfPoints", l.maxTfPoints},
-                 {"maxMessagesPerSecond", l.maxMessagesPerSecond}};
+                 {"maxMessagesPerSecond", l.maxMessagesPerSecond},
+                 {"timeSteps", l.timeSteps}};
   return j.dump();
 }
 
@@ -241,7 +251,7 @@ std::string packFrame(const FrameInfo& f, const std::vector<unsigned char>& imag
   const json h = {{"frame", f.frame},       {"inputSeq", f.inputSeq}, {"format", f.format},
                   {"width", f.width},       {"height", f.height},     {"final", f.final},
                   {"scale", f.scale},       {"step", f.step},         {"renderMs", f.renderMs},
-                  {"encodeMs", f.encodeMs}, {"bytes", image.size()}};
+                  {"encodeMs", f.encodeMs}, {"bytes", image.size()},  {"time", f.time}};
   const std::string header = h.dump();
   const uint32_t n = uint32_t(header.size());
   std::string out;

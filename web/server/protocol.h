@@ -7,7 +7,8 @@
 //    "size": [w, h],
 //    "render": {"mode": "dvr" | "mip" | "iso", "step": 0.5, "iso": 120, "shading": true},
 //    "clip": {"min": [0, 0, 0], "max": [1, 1, 1]},
-//    "tf": {TF JSON, the CLI's --tf format}}
+//    "tf": {TF JSON, the CLI's --tf format},
+//    "time": 3}  (a series' step, 0 .. limits.timeSteps - 1)
 // Server -> client: JSON text ({"type": "hello" | "error", ...}) and binary frames: a 4-byte
 // little-endian header length N, N bytes of JSON header (FrameInfo), then the JPEG or PNG.
 #pragma once
@@ -55,6 +56,7 @@ struct FrameInfo {
   bool final = false;  // full quality (the view rests)
   int scale = 1;       // coarse frames: image size divided by this
   float step = 0;      // the step it was rendered with
+  int64_t time = 0;    // the series step it shows
   double renderMs = 0, encodeMs = 0;
 };
 std::string packFrame(const FrameInfo& info, const std::vector<unsigned char>& image);

@@ -32,8 +32,22 @@ struct RenderService::Job {
 namespace {
 bool changesSomething(const StateUpdate& u) {
   return u.azimuth || u.elevation || u.distance || u.pan || u.projection || u.fov || u.size ||
-         u.mode || u.step || u.iso || u.shading || u.clipMin || u.clipMax || u.tf;
+         u.mode || u.step || u.iso || u.shading || u.clipMin || u.clipMax || u.tf || u.time;
 }
+
+// A series step and the renderer that has it (prepared on the prefetch thread).
+struct ServiceSlot final : StepSlot {
+  ServiceSlot(const TimeSeries& s, std::unique_ptr<Renderer> r)
+      : series(s), renderer(std::move(r)) {}
+  void prepare(int64_t step) override {
+    std::shared_ptr<const Volume> v = series.load(step);
+    renderer->setVolume(v);
+    volume = std::move(v);
+  }
+  const TimeSeries& series;
+  std::unique_ptr<Renderer> renderer;
+  std::shared_ptr<const Volume> volume;
+};
 
 double costUnits(int width, int height, float step) {
   return double(width) * double(height) / double(step) / 1e6;
@@ -41,16 +55,27 @@ double costUnits(int width, int height, float step) {
 }  // namespace
 
 RenderService::RenderService(std::shared_ptr<const Volume> volume,
-                             std::unique_ptr<Renderer> renderer, RenderSettings settings)
+                             std::unique_ptr<Renderer> renderer, RenderSettings settings,
+                             TimeSeries series)
     : volume_(std::move(volume)),
       renderer_(std::move(renderer)),
+      series_(std::move(series)),
       settings_(settings),
       defaultTf_(TransferFunction::preset("grayscale")) {
   if (!volume_ || volume_->empty()) throw Error(ErrorKind::Usage, "serve: no volume");
   if (!renderer_) throw Error(ErrorKind::Usage, "serve: no renderer");
-  renderer_->setVolume(volume_);
   backend_ = renderer_->backendName();
   device_ = renderer_->deviceName();
+  if (series_.steps > 1) {
+    if (!series_.load || !series_.makeRenderer) {
+      throw Error(ErrorKind::Usage, "serve: a series needs its loader and a second renderer");
+    }
+    prefetcher_ = std::make_unique<SeriesPrefetcher>(
+        std::make_unique<ServiceSlot>(series_, std::move(renderer_)),
+        std::make_unique<ServiceSlot>(series_, series_.makeRenderer()));
+  } else {
+    renderer_->setVolume(volume_);
+  }
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -200,13 +225,23 @@ void RenderService::produce(Job& job) {
   Client& c = *job.client;
   const float stepFactor = job.final ? 1.0f : settings_.coarseStepFactor;
   try {
-    const Camera camera = makeCamera(*volume_, job.state);
-    RenderOptions o = makeOptions(*volume_, job.state, job.scale, stepFactor);
+    const Volume* volume = volume_.get();
+    Renderer* renderer = renderer_.get();
+    if (prefetcher_) {
+      // The viewer's step, and the next one prepared meanwhile (playing wraps around).
+      const int64_t t = job.state.time;
+      auto& slot =
+          static_cast<ServiceSlot&>(prefetcher_->acquire(t, t + 1 < series_.steps ? t + 1 : 0));
+      volume = slot.volume.get();
+      renderer = slot.renderer.get();
+    }
+    const Camera camera = makeCamera(*volume, job.state);
+    RenderOptions o = makeOptions(*volume, job.state, job.scale, stepFactor);
     o.threads = settings_.threads;
     o.ess = settings_.ess;
     const TransferFunction& tf = job.state.tf ? *job.state.tf : defaultTf_;
     const auto t0 = Clock::now();
-    const Image image = renderer_->render(camera, tf, o, nullptr);
+    const Image image = renderer->render(camera, tf, o, nullptr);
     const auto t1 = Clock::now();
     const Rgb8 rgb = toSrgb8(image);
     const std::vector<unsigned char> bytes =
@@ -222,6 +257,7 @@ void RenderService::produce(Job& job) {
     info.final = job.final;
     info.scale = job.scale;
     info.step = o.stepVoxels;
+    info.time = job.state.time;
     info.renderMs = Ms(t1 - t0).count();
     info.encodeMs = Ms(t2 - t1).count();
     auto message = std::make_shared<const std::string>(packFrame(info, bytes));

@@ -23,6 +23,7 @@
 #include "server/protocol.h"
 #include "server/view_state.h"
 #include "volcast/renderer.h"
+#include "volcast/series_prefetcher.h"
 
 namespace volcast::web {
 
@@ -36,6 +37,15 @@ struct RenderSettings {
   int pngLevel = 1;
   int threads = 0;              // CPU backend threads (0 = all)
   EssMode ess = EssMode::None;  // empty-space skipping, where the backend has it
+};
+
+// A time series the viewers step through: step t's volume (read on any thread) and a factory of
+// the second renderer, which prepares a viewer's next step (read + octree) while the first
+// renders (volcast/series_prefetcher.h).
+struct TimeSeries {
+  int64_t steps = 1;
+  std::function<std::shared_ptr<const Volume>(int64_t)> load;
+  std::function<std::unique_ptr<Renderer>()> makeRenderer;
 };
 
 struct RenderServiceStats {
@@ -53,8 +63,9 @@ class RenderService {
   // The same for an error message (JSON text) for the client.
   using Report = std::function<void(std::string errorMessage)>;
 
+  // volume: the one served, or a series' step 0 (the hello describes it).
   RenderService(std::shared_ptr<const Volume> volume, std::unique_ptr<Renderer> renderer,
-                RenderSettings settings);
+                RenderSettings settings, TimeSeries series = {});
   ~RenderService();
   RenderService(const RenderService&) = delete;
   RenderService& operator=(const RenderService&) = delete;
@@ -82,7 +93,9 @@ class RenderService {
   void loop();
 
   std::shared_ptr<const Volume> volume_;
-  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<Renderer> renderer_;  // one volume (a series: the prefetcher's slots render)
+  TimeSeries series_;
+  std::unique_ptr<SeriesPrefetcher> prefetcher_;  // render thread only
   RenderSettings settings_;
   TransferFunction defaultTf_;
   std::string backend_, device_;

@@ -39,6 +39,7 @@ void applyUpdate(ViewState& state, const StateUpdate& u) {
   if (u.clipMin) s.clipMin = *u.clipMin;
   if (u.clipMax) s.clipMax = *u.clipMax;
   if (u.tf) s.tf = u.tf;
+  if (u.time) s.time = *u.time;
   for (int i = 0; i < 3; ++i) {
     if (!(s.clipMin[i] < s.clipMax[i])) {
       throw Error(ErrorKind::Usage,

@@ -27,6 +27,7 @@ struct ViewState {
   bool shading = true;
   std::array<float, 3> clipMin{0, 0, 0}, clipMax{1, 1, 1};
   std::shared_ptr<const TransferFunction> tf;
+  int64_t time = 0;  // the step of a served series
 };
 
 // Each field present in a client message; absent ones keep their value.
@@ -42,6 +43,7 @@ struct StateUpdate {
   std::optional<bool> shading;
   std::optional<std::array<float, 3>> clipMin, clipMax;
   std::shared_ptr<const TransferFunction> tf;
+  std::optional<int64_t> time;
 };
 
 // Applies an update; the result is checked as a whole (a clip min above the max that an earlier

@@ -21,6 +21,7 @@ const state = {
   render: { mode: 'dvr', step: 0.5, shading: true },
   clip: { min: [0, 0, 0], max: [1, 1, 1] },
   size: [512, 512],
+  time: 0,
 };
 let limits = { minSide: 16, maxSide: 1024 };
 let helloSeen = false;
@@ -267,6 +268,35 @@ $('tf-file').addEventListener('change', async (e) => {
   }
 });
 
+// Time: a slider over a series' steps; Play advances it at 10 steps/s x speed, each step once its
+// frame has arrived (so a slow server is never asked to skip ahead of what it shows).
+const player = { playing: false, timer: null };
+debug.player = player;
+function showTime() {
+  $('time').value = state.time;
+  $('time-value').textContent = `${state.time} / ${limits.timeSteps - 1}`;
+}
+function setTime(t, interactive, eventTime) {
+  send({ time: t }, { interactive, eventTime });
+  showTime();
+}
+$('time').addEventListener('input', (e) => setTime(Number(e.target.value), true, e.timeStamp));
+$('time').addEventListener('change', (e) => setTime(Number(e.target.value), false, e.timeStamp));
+function tick() {
+  if (!player.playing) return;
+  const shown = debug.lastFrame && debug.lastFrame.time === state.time;
+  if (shown) setTime((state.time + 1) % limits.timeSteps, true);
+  player.timer = setTimeout(tick, 100 / Number($('speed').value));
+}
+function play(on) {
+  player.playing = on;
+  $('play').textContent = on ? 'Pause' : 'Play';
+  clearTimeout(player.timer);
+  if (on) tick();
+  else send({}, { interactive: false });  // at rest: the full-quality frame of this step
+}
+$('play').addEventListener('click', () => play(!player.playing));
+
 // The server's hello: the volume, its histogram, the presets and the starting state.
 function hello(h) {
   debug.hello = h;
@@ -291,6 +321,7 @@ function hello(h) {
     $('step').value = s.render.step;
     $('step-value').textContent = Number(s.render.step).toFixed(2);
     $('shading').checked = s.render.shading;
+    state.time = s.time || 0;
     if (s.tf) editor.setTf(s.tf);
     helloSeen = true;
     layoutCanvas();
@@ -298,8 +329,12 @@ function hello(h) {
   } else {
     // A reconnect: the server starts afresh, so tell it everything.
     send({ camera: controls.camera, size: state.size, render: state.render, clip: state.clip,
-           tf: editor.toJson() });
+           tf: editor.toJson(), time: state.time });
   }
+  const steps = limits.timeSteps || 1;
+  $('time-panel').hidden = steps < 2;
+  $('time').max = String(steps - 1);
+  showTime();
   showIsoRow();
   showClip();
   showTfControls();
