@@ -90,3 +90,20 @@ else()
   target_compile_definitions(volcast_api PRIVATE VOLCAST_WITH_CUDA=0)
 endif()
 add_library(volcast::volcast ALIAS volcast_api)
+
+# series: time series of volumes (a list, a glob, a numbered folder, one 4-D file), read a step at
+# a time, and the prefetch thread that prepares the next step. On io and model only; part of
+# volcast::volcast.
+file(GLOB VOLCAST_SERIES_SOURCES CONFIGURE_DEPENDS series/*.cpp)
+add_library(volcast_series STATIC ${VOLCAST_SERIES_SOURCES})
+target_link_libraries(volcast_series PUBLIC volcast_model volcast_io PRIVATE Threads::Threads
+                      volcast_warnings)
+target_link_libraries(volcast_api PUBLIC volcast_series)
+
+# animate: a movie's timeline (camera paths, time ranges, TF keyframes; the JSON script). On
+# model only; part of volcast::volcast.
+file(GLOB VOLCAST_ANIMATE_SOURCES CONFIGURE_DEPENDS animate/*.cpp)
+add_library(volcast_animate STATIC ${VOLCAST_ANIMATE_SOURCES})
+target_link_libraries(volcast_animate PUBLIC volcast_model PRIVATE nlohmann_json::nlohmann_json
+                      volcast_warnings)
+target_link_libraries(volcast_api PUBLIC volcast_animate)
