@@ -20,6 +20,7 @@ include(VolcastWarnings)
 include(VolcastSanitizers)
 include(VolcastDependencies)
 include(VolcastCuda)
+include(VolcastMpi)
 
 enable_testing()
 
@@ -44,3 +45,4 @@ if(VOLCAST_BUILD_BENCH)
 endif()
 
 message(STATUS "volcast: CUDA toolchain ${VOLCAST_HAVE_CUDA}, CUDA backend ${VOLCAST_WITH_CUDA}")
+message(STATUS "volcast: MPI rendering ${VOLCAST_WITH_MPI}")

@@ -11,3 +11,6 @@ set(VOLCAST_PYTHON "AUTO" CACHE STRING
     "Build the Python module: AUTO (when Python 3, pybind11 and NumPy are found), ON, OFF")
 set_property(CACHE VOLCAST_PYTHON PROPERTY STRINGS AUTO ON OFF)
 option(VOLCAST_INSTALL "Build libvolcast.so with install rules and the exported CMake package" ON)
+set(VOLCAST_MPI "AUTO" CACHE STRING
+    "Data-parallel rendering over MPI with IceT compositing: AUTO (when MPI and IceT are found), ON, OFF")
+set_property(CACHE VOLCAST_MPI PROPERTY STRINGS AUTO ON OFF)

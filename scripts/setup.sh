@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages listed in scripts/packages.d/*.txt that are missing (one package a
-# line, '#' starts a comment; each part of the project adds its own file). Idempotent, and quiet
-# when there is nothing to do. Needs root or sudo only when something is missing.
+# line, '#' starts a comment; each part of the project adds its own file), then runs
+# scripts/setup.d/*.sh (what packages alone do not give). Idempotent, and quiet when there is
+# nothing to do. Needs root or sudo only when something is missing.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 mapfile -t wanted < <(cat "$here"/packages.d/*.txt | sed 's/#.*//' | tr -s ' \t' '\n' |
@@ -12,7 +13,17 @@ for p in "${wanted[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+# Parts that need more than packages drop a script in setup.d/ (each idempotent and quiet).
+extras() {
+  for s in "$here"/setup.d/*.sh; do
+    [ -e "$s" ] && bash "$s"
+  done
+  return 0
+}
+if [ ${#missing[@]} -eq 0 ]; then
+  extras
+  exit 0
+fi
 
 echo "setup: installing ${missing[*]}"
 sudo=()
@@ -34,3 +45,4 @@ if ! "${sudo[@]}" apt-get update -qq >"$log" 2>&1 ||
   exit 1
 fi
 echo "setup: done"
+extras

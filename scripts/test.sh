@@ -31,14 +31,14 @@ bash scripts/check-format.sh
 stage "build (ci preset: -Werror) and test"
 configure ci
 cmake --build build/ci -j"$jobs"
-ctest --test-dir build/ci --output-on-failure -j"$jobs"
+ctest --test-dir build/ci --output-on-failure -j"$jobs" -LE mpi  # mpi: .ci/steps/mpi.sh
 
 stage "ASan + UBSan build and test"
 configure sanitize
 cmake --build build/sanitize -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/sanitize --output-on-failure -j"$jobs" -LE 'gpu|slow'
+  ctest --test-dir build/sanitize --output-on-failure -j"$jobs" -LE 'gpu|slow|mpi'
 
 for step in .ci/steps/*.sh; do
   [ -e "$step" ] || continue

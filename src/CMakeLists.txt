@@ -71,3 +71,23 @@ else()
   target_compile_definitions(volcast_api PRIVATE VOLCAST_WITH_CUDA=0)
 endif()
 add_library(volcast::volcast ALIAS volcast_api)
+
+# dist: data-parallel rendering (docs/distributed.md). The plan (k-d split, parts, layers, the
+# camera's matrices) needs no MPI and is unit-tested alone; MPI and IceT come with VOLCAST_WITH_MPI,
+# else the public API (volcast/distributed.h) says the build has no MPI.
+add_library(volcast_dist_plan STATIC dist/kd_split.cpp dist/part_box.cpp dist/layers.cpp
+            dist/screen_projection.cpp)
+target_link_libraries(volcast_dist_plan PUBLIC volcast_model volcast_core
+                      PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
+set(VOLCAST_DIST_SOURCES dist/distributed_common.cpp)
+if(VOLCAST_WITH_MPI)
+  list(APPEND VOLCAST_DIST_SOURCES dist/mpi_session.cpp dist/collective.cpp dist/part_io.cpp
+       dist/icet_compositor.cpp dist/distributed_renderer.cpp dist/gpu_binding.cpp)
+else()
+  list(APPEND VOLCAST_DIST_SOURCES dist/no_mpi.cpp)
+endif()
+add_library(volcast_dist STATIC ${VOLCAST_DIST_SOURCES})
+target_link_libraries(volcast_dist PUBLIC volcast_api volcast_dist_plan PRIVATE volcast_warnings)
+if(VOLCAST_WITH_MPI)
+  target_link_libraries(volcast_dist PRIVATE volcast_icet)
+endif()

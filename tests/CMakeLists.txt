@@ -11,7 +11,7 @@ if(TARGET volcast_web_core)
                         nlohmann_json::nlohmann_json)
 endif()
 target_link_libraries(volcast_tests PRIVATE volcast::volcast volcast_cpu volcast_accel volcast_testing
-                      GTest::gtest_main OpenMP::OpenMP_CXX volcast_warnings)
+                      volcast_dist_plan GTest::gtest_main OpenMP::OpenMP_CXX volcast_warnings)
 target_include_directories(volcast_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(volcast_tests PRIVATE
   VOLCAST_CLI_PATH="$<TARGET_FILE:volcast_cli>"
@@ -36,4 +36,22 @@ if(TARGET volcast_cuda)
     gtest_discover_tests(volcast_gpu_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS gpu TIMEOUT 900)
   endif()
+endif()
+
+# MPI tests: the CLI under mpirun (ctest label mpi, run by .ci/steps/mpi.sh rather than with the
+# rest of the suite: they launch dozens of MPI jobs).
+if(VOLCAST_WITH_MPI)
+  file(GLOB VOLCAST_MPI_TEST_SOURCES CONFIGURE_DEPENDS mpi/*.cpp)
+  add_executable(volcast_mpi_tests ${VOLCAST_MPI_TEST_SOURCES})
+  target_link_libraries(volcast_mpi_tests PRIVATE volcast::volcast volcast_testing GTest::gtest_main
+                        volcast_warnings)
+  target_include_directories(volcast_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(volcast_mpi_tests PRIVATE
+    VOLCAST_CLI_PATH="$<TARGET_FILE:volcast_cli>"
+    VOLCAST_MPIEXEC="${VOLCAST_MPIEXEC}"
+    VOLCAST_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    VOLCAST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+  add_dependencies(volcast_mpi_tests volcast_cli)
+  gtest_discover_tests(volcast_mpi_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS mpi TIMEOUT 600)
 endif()

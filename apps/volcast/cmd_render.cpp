@@ -9,6 +9,8 @@
 #include "arg_parsing.h"
 #include "commands.h"
 #include "mapped_source.h"
+#include "render_distributed.h"
+#include "volcast/distributed.h"
 #include "volcast/error.h"
 #include "volcast/gpu_memory.h"
 #include "volcast/io.h"
@@ -126,6 +128,13 @@ int runRender(const RenderArgs& a) {
     const auto w = parseNumberList("--window", a.window, 2, 2);
     if (!(w[1] > w[0])) throw Error(ErrorKind::Usage, "--window: expected lo,hi with hi > lo");
     tf.window = std::pair<float, float>{float(w[0]), float(w[1])};
+  }
+  if (launchedUnderMpi()) {  // mpirun -np N volcast render: this rank's part (docs/distributed.md)
+    if (!a.timeline.empty() || a.gpuMemoryBudget != "auto") {
+      throw Error(ErrorKind::Usage, "--timeline, --gpu-memory-budget: not available under mpirun");
+    }
+    return renderDistributed({a.source, a.output, a.bits, a.stats, tf, o, a.iso, cam, a.ortho,
+                              a.fov, parseBackend(a.backend)});
   }
   GpuMemoryOptions memory;
   memory.budgetBytes = parseGpuMemoryBudget(a.gpuMemoryBudget);

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "volcast/streaming.h"
+#include "volcast/volume.h"
 
 namespace volcast {
 
@@ -15,6 +16,19 @@ enum class EssMode { None, Corners, Conservative };
 // The CPU backend's stage 2: fast (SIMD ray packets over a padded copy of the volume, empty
 // leaves skipped per packet) or reference (the shared core's scalar march, pixel by pixel).
 enum class CpuPath { Fast, Reference };
+
+// Data-parallel rendering (volcast/distributed.h, docs/distributed.md): the renderer's volume is
+// one part of a larger ("whole") volume plus ghost layers, with the whole volume's spacing. The
+// frame samples the whole volume's lattice (its rays, sample positions and clip box) and takes
+// only this part's share of the samples, so parts rendered apart and composited front to back
+// give the whole volume's image. The TF needs an explicit window (the whole volume's range).
+struct VolumePart {
+  Dims whole;                                 // the whole volume's dimensions
+  std::array<float, 3> wholeOrigin{0, 0, 0};  // world position of the whole volume's voxel (0,0,0)
+  std::array<int64_t, 3> offset{0, 0, 0};     // whole index of the part volume's voxel (0,0,0)
+  // The part's cells [lo, hi) per axis, in whole index space (hi = n - 1: up to the last voxel).
+  std::array<int64_t, 3> lo{0, 0, 0}, hi{0, 0, 0};
+};
 
 struct RenderOptions {
   int width = 512;
@@ -39,7 +53,8 @@ struct RenderOptions {
   // voxel centre, 1 = the last); only samples inside it are taken.
   std::array<float, 3> clipMin{0, 0, 0};
   std::array<float, 3> clipMax{1, 1, 1};
-  StreamingOptions streaming;  // the GPU backend's pipeline (volcast/streaming.h)
+  StreamingOptions streaming;      // the GPU backend's pipeline (volcast/streaming.h)
+  std::optional<VolumePart> part;  // data-parallel rendering: this renderer's share of a volume
 
   static constexpr int kMaxImageSide = 16384;
   // Throws Error(Usage) naming the field when a value is out of range.

@@ -6,6 +6,7 @@
 
 #include "core/camera_frame.h"
 #include "core/integrate.h"
+#include "core/lattice_part.h"
 #include "core/worklist.h"
 
 namespace volcast::core {
@@ -20,6 +21,7 @@ struct FrameParams {
   Vec4 background;    // premultiplied
   int jitter = 0;
   unsigned jitterSeed = 0;
+  LatticePart part;  // data-parallel rendering: this frame's share of a larger volume
 };
 static_assert(std::is_trivially_copyable_v<FrameParams>);
 
@@ -37,6 +39,9 @@ VOLCAST_HDI PixelRay setupPixelRay(const FrameParams& f, int x, int y) {
   r.index = toIndexSpace(r.world, f.volumeOrigin, f.invSpacing);
   r.box = intersect(r.index, f.march.box, 0.0f, 3.0e38f);
   r.tBase = f.jitter ? pixelJitter(x, y, f.jitterSeed) * f.march.dt : 0.0f;
+  if (f.part.enabled) {
+    r.box = partInterval(f.part, f.march.dt, f.invSpacing, r.world, r.tBase, r.box);
+  }
   return r;
 }
 

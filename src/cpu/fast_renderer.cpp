@@ -33,6 +33,21 @@ core::Vec4 isoLane(const Sampler& s, const core::TableClassifier& classify,
   return core::finishRay(classify, f.march, ray, f.background);
 }
 
+// Data-parallel rendering: each lane's interval cut to the part's share of the whole volume's
+// lattice (core::setupPixelRay does the same for the reference path; the lanes' world rays are
+// the reference's bit for bit, so both paths take the same samples).
+void clipToPart(const core::FrameParams& f, const int32_t* px, const int32_t* py, int count,
+                PacketRays& r) {
+  for (int j = 0; j < count; ++j) {
+    const core::Interval c =
+        core::partInterval(f.part, f.march.dt, f.invSpacing, core::pixelRay(f.camera, px[j], py[j]),
+                           r.tBase[j], core::Interval{r.t0[j], r.t1[j]});
+    r.t0[j] = c.t0;
+    r.t1[j] = c.t1;
+    if (core::isEmpty(c)) r.live[j] = 0;
+  }
+}
+
 // What one thread counts over the tiles it renders.
 struct TileCounts {
   uint64_t samples = 0, skipped = 0, steps = 0;
@@ -76,6 +91,7 @@ class TileRenderer {
           py[j] = p.y0 + (first + j) / w;
         }
         kernel_.setup(f_, px, py, m, rays);
+        if (f_.part.enabled) clipToPart(f_, px, py, m, rays);
         kernel_.march(in_, rays, segs, count, st);
         counts.steps += uint64_t(st.steps);
         counts.samples += uint64_t(st.samples);

@@ -20,4 +20,12 @@ std::vector<core::Vec4> bakeTransferTable(const TransferFunction& tf, const Rend
 
 core::CameraFrame makeCameraFrame(const Camera& camera, int width, int height);
 
+// Data-parallel rendering (RenderOptions::part, src/model/volume_part.cpp): the ghost layers a
+// part needs on each split face for this frame's reads, and the frame's share of the whole
+// volume's lattice. Throws Usage naming the field when the part does not fit the volume, lacks
+// ghost layers, or the TF has no explicit window.
+int partGhostLayers(const RenderOptions& options);
+core::LatticePart makeLatticePart(const Volume& volume, const TransferFunction& tf,
+                                  const RenderOptions& options);
+
 }  // namespace volcast

@@ -1,0 +1,30 @@
+// The parts of distributed.h that need no MPI: built with or without it.
+#include <cstdlib>
+
+#include "model/frame_setup.h"
+#include "volcast/distributed.h"
+
+namespace volcast {
+
+bool launchedUnderMpi() noexcept {
+  // Open MPI's mpirun, PMIx launchers (Open MPI 5, Slurm), MPICH's Hydra and PMI-1 (srun).
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (std::getenv(v)) return true;
+  }
+  return false;
+}
+
+int ghostLayersFor(const RenderOptions& options) {
+  return partGhostLayers(options);
+}
+
+Volume DistributedVolume::wholeGeometry() const {
+  Volume v = Volume::wrap(whole, type, nullptr, nullptr);
+  v.spacing = spacing;
+  v.origin = origin;
+  v.direction = direction;
+  v.source = source;
+  return v;
+}
+
+}  // namespace volcast

@@ -1,0 +1,57 @@
+#include "dist/part_box.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace volcast::dist {
+
+PartBox partBoxOf(const Brick& brick, Dims whole, int ghost) {
+  const int64_t n[3] = {whole.x, whole.y, whole.z};
+  PartBox b;
+  int64_t size[3];
+  for (size_t a = 0; a < 3; ++a) {
+    const int64_t first = std::max<int64_t>(0, brick.lo[a] - ghost);
+    const int64_t last = std::min<int64_t>(n[a] - 1, brick.hi[a] + ghost);
+    b.offset[a] = first;
+    size[a] = last - first + 1;
+  }
+  b.dims = {size[0], size[1], size[2]};
+  return b;
+}
+
+VolumePart volumePartOf(const Brick& brick, const PartBox& box, Dims whole,
+                        const std::array<float, 3>& wholeOrigin) {
+  VolumePart p;
+  p.whole = whole;
+  p.wholeOrigin = wholeOrigin;
+  p.offset = box.offset;
+  p.lo = brick.lo;
+  p.hi = brick.hi;
+  return p;
+}
+
+Volume copyPart(const Volume& whole, const PartBox& box) {
+  Volume part = Volume::allocate(box.dims, whole.type(), whole.source + " (part)");
+  const Dims w = whole.dims(), d = box.dims;
+  const size_t vs = voxelSize(whole.type());
+  const size_t rowBytes = size_t(d.x) * vs;
+  const std::byte* src = whole.data();
+  std::byte* dst = part.mutableData();
+  // Rows in parallel: for a mapped file, the page faults overlap.
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int64_t z = 0; z < d.z; ++z) {
+    for (int64_t y = 0; y < d.y; ++y) {
+      const int64_t wz = z + box.offset[2], wy = y + box.offset[1];
+      const size_t from = size_t((wz * w.y + wy) * w.x + box.offset[0]) * vs;
+      std::memcpy(dst + size_t(z * d.y + y) * rowBytes, src + from, rowBytes);
+    }
+  }
+  part.spacing = whole.spacing;
+  part.direction = whole.direction;
+  for (size_t a = 0; a < 3; ++a)
+    part.origin[a] = whole.origin[a] + float(box.offset[a]) * whole.spacing[a];
+  part.source = whole.source;
+  return part;
+}
+
+}  // namespace volcast::dist
