@@ -9,8 +9,10 @@
 #include "arg_parsing.h"
 #include "commands.h"
 #include "mapped_source.h"
+#include "render_distributed.h"
 #include "render_flags.h"
 #include "series_source.h"
+#include "volcast/distributed.h"
 #include "volcast/error.h"
 #include "volcast/gpu_memory.h"
 #include "volcast/io.h"
@@ -90,6 +92,17 @@ int runRender(const RenderArgs& a) {
   checkOutputs(a);
   const OrbitView view = orbitFrom(a.look);
   TransferFunction tf = transferFunctionFrom(a.look, a.source.file.empty());
+  if (launchedUnderMpi()) {  // mpirun -np N volcast render: this rank's part (docs/distributed.md)
+    if (!a.timeline.empty() || a.look.gpuMemoryBudget != "auto" || a.mmap ||
+        a.source.files.size() > 1 || a.time != 0) {
+      throw Error(ErrorKind::Usage,
+                  "--timeline, --gpu-memory-budget, --mmap, series: not available under mpirun");
+    }
+    const RenderFlags& f = a.look;
+    return renderDistributed({a.source, a.output, a.bits, a.stats, tf, o, f.iso,
+                              {view.azimuth, view.elevation, view.distance}, f.ortho, f.fov,
+                              backendFrom(f)});
+  }
   std::unique_ptr<Renderer> renderer = rendererFrom(a.look);
 
   std::shared_ptr<Volume> volume = loadStep(a, tf);

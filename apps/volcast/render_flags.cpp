@@ -17,13 +17,6 @@ std::string presetList() {
   return names;
 }
 
-Backend parseBackend(const std::string& s) {
-  if (s == "cpu") return Backend::Cpu;
-  if (s == "cuda") return Backend::Cuda;
-  if (s == "auto") return Backend::Auto;
-  throw Error(ErrorKind::Usage, "--backend: expected cpu|cuda|auto, found '" + s + "'");
-}
-
 void addLookFlags(CLI::App& cmd, RenderFlags& f) {
   cmd.add_option("--tf", f.tf,
                  "Transfer function: a preset (" + presetList() +
@@ -176,11 +169,18 @@ void setIsoValue(RenderOptions& o, const RenderFlags& f, const TransferFunction&
   o.isoValue = std::isnan(f.iso) ? 0.5f * (lo + hi) : float(f.iso);
 }
 
+Backend backendFrom(const RenderFlags& f) {
+  if (f.backend == "cpu") return Backend::Cpu;
+  if (f.backend == "cuda") return Backend::Cuda;
+  if (f.backend == "auto") return Backend::Auto;
+  throw Error(ErrorKind::Usage, "--backend: expected cpu|cuda|auto, found '" + f.backend + "'");
+}
+
 std::unique_ptr<Renderer> rendererFrom(const RenderFlags& f) {
   GpuMemoryOptions memory;
   memory.budgetBytes = parseGpuMemoryBudget(f.gpuMemoryBudget);
   memory.threads = f.threads;
-  return Renderer::create(parseBackend(f.backend), memory);
+  return Renderer::create(backendFrom(f), memory);
 }
 
 }  // namespace volcast::cli

@@ -46,6 +46,8 @@ TransferFunction transferFunctionFrom(const RenderFlags& flags, bool demo);
 void setIsoValue(RenderOptions& options, const RenderFlags& flags, const TransferFunction& tf,
                  const Volume& volume);
 
+// --backend cpu|cuda|auto
+Backend backendFrom(const RenderFlags& flags);
 std::unique_ptr<Renderer> rendererFrom(const RenderFlags& flags);
 
 }  // namespace volcast::cli

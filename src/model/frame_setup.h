@@ -22,5 +22,12 @@ core::CameraFrame makeCameraFrame(const Camera& camera, int width, int height);
 
 // The image's tiles and regions as the frame parameters will have them (before making them).
 core::TileGeometry makeTileGeometry(const RenderOptions& options);
+// Data-parallel rendering (RenderOptions::part, src/model/volume_part.cpp): the ghost layers a
+// part needs on each split face for this frame's reads, and the frame's share of the whole
+// volume's lattice. Throws Usage naming the field when the part does not fit the volume, lacks
+// ghost layers, or the TF has no explicit window.
+int partGhostLayers(const RenderOptions& options);
+core::LatticePart makeLatticePart(const Volume& volume, const TransferFunction& tf,
+                                  const RenderOptions& options);
 
 }  // namespace volcast
