@@ -9,14 +9,29 @@
 
 namespace volcast::cli {
 
+namespace {
+
+// The comma-separated items of text, empty ones included ("" is one empty item).
+std::vector<std::string> splitAtCommas(const std::string& text) {
+  std::vector<std::string> items;
+  size_t pos = 0;
+  for (;;) {
+    const size_t comma = text.find(',', pos);
+    if (comma == std::string::npos) {
+      items.push_back(text.substr(pos));
+      return items;
+    }
+    items.push_back(text.substr(pos, comma - pos));
+    pos = comma + 1;
+  }
+}
+
+}  // namespace
+
 std::vector<double> parseNumberList(const std::string& flag, const std::string& text,
                                     size_t minCount, size_t maxCount) {
   std::vector<double> out;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    const size_t comma = text.find(',', pos);
-    const std::string item =
-        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+  for (const std::string& item : splitAtCommas(text)) {
     char* end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
     if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v)) {
@@ -26,8 +41,6 @@ std::vector<double> parseNumberList(const std::string& flag, const std::string& 
                       " comma-separated numbers, found '" + text + "'");
     }
     out.push_back(v);
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
   }
   if (out.size() < minCount || out.size() > maxCount) {
     throw Error(ErrorKind::Usage, flag + ": expected " + std::to_string(minCount) +
@@ -41,11 +54,7 @@ std::vector<double> parseNumberList(const std::string& flag, const std::string& 
 std::vector<int64_t> parseIntegerList(const std::string& flag, const std::string& text,
                                       size_t count) {
   std::vector<int64_t> out;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    const size_t comma = text.find(',', pos);
-    const std::string item =
-        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+  for (const std::string& item : splitAtCommas(text)) {
     char* end = nullptr;
     errno = 0;
     const long long v = std::strtoll(item.c_str(), &end, 10);
@@ -54,8 +63,6 @@ std::vector<int64_t> parseIntegerList(const std::string& flag, const std::string
                                         " comma-separated whole numbers, found '" + text + "'");
     }
     out.push_back(int64_t(v));
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
   }
   if (out.size() != count) {
     throw Error(ErrorKind::Usage, flag + ": expected " + std::to_string(count) +

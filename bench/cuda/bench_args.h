@@ -4,7 +4,10 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <string>
+
+#include "volcast/error.h"
 
 namespace volcast::bench {
 
@@ -41,5 +44,37 @@ class BenchArgs {
   int i_ = 0;
   std::string flag_;
 };
+
+// A benchmark's flags: setFlag(args, in) for each (in.flag(), in.value()) returns false for a
+// flag it does not know, which prints `usage` and ends the program. The command line goes into
+// args.command.
+template <class Args, class SetFlag>
+Args parseFlags(int argc, char** argv, const char* usage, SetFlag&& setFlag) {
+  Args a;
+  BenchArgs in(argc, argv);
+  a.command = in.commandLine();
+  while (in.next()) {
+    if (!setFlag(a, in)) {
+      std::fputs(usage, stderr);
+      std::exit(1);
+    }
+  }
+  return a;
+}
+
+// A benchmark's main: run() with the CLI's exit codes (a volcast::Error's kind, 3 for anything
+// else) and the message after the program's name.
+template <class Run>
+int benchMain(const char* name, Run&& run) {
+  try {
+    return run();
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return exitCodeFor(e.kind());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 3;
+  }
+}
 
 }  // namespace volcast::bench

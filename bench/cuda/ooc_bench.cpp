@@ -59,11 +59,14 @@ struct Args {
   std::string json, command;
 };
 
+constexpr const char* kUsage =
+    "usage: bench_cuda_ooc [--frames 20] [--warmup 3] [--fit 512] [--big 1024] "
+    "[--big-budget-fraction 0.25] [--image 1024] [--large-gib 32] "
+    "[--large-budget-gib 8] [--large-path P] [--no-large] [--keep-large] "
+    "[--no-large-in-core] [--json PATH]\n";
+
 Args parseArgs(int argc, char** argv) {
-  Args a;
-  BenchArgs in(argc, argv);
-  a.command = in.commandLine();
-  while (in.next()) {
+  return parseFlags<Args>(argc, argv, kUsage, [](Args& a, BenchArgs& in) {
     const std::string& k = in.flag();
     if (k == "--frames") {
       a.frames = std::max(1, std::atoi(in.value()));
@@ -92,15 +95,10 @@ Args parseArgs(int argc, char** argv) {
     } else if (k == "--json") {
       a.json = in.value();
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_cuda_ooc [--frames 20] [--warmup 3] [--fit 512] [--big 1024] "
-                   "[--big-budget-fraction 0.25] [--image 1024] [--large-gib 32] "
-                   "[--large-budget-gib 8] [--large-path P] [--no-large] [--keep-large] "
-                   "[--no-large-in-core] [--json PATH]\n");
-      std::exit(1);
+      return false;
     }
-  }
-  return a;
+    return true;
+  });
 }
 
 struct Series {
@@ -460,10 +458,6 @@ int runBench(const Args& a) {
 }  // namespace volcast::bench
 
 int main(int argc, char** argv) {
-  try {
-    return volcast::bench::runBench(volcast::bench::parseArgs(argc, argv));
-  } catch (const volcast::Error& e) {
-    std::fprintf(stderr, "bench_cuda_ooc: %s\n", e.what());
-    return volcast::exitCodeFor(e.kind());
-  }
+  using namespace volcast::bench;
+  return benchMain("bench_cuda_ooc", [&] { return runBench(parseArgs(argc, argv)); });
 }

@@ -52,11 +52,12 @@ std::vector<int> parseInts(const char* s) {
   return v;
 }
 
+constexpr const char* kUsage =
+    "usage: bench_cuda_render [--volumes 256,512,1024] [--images 512,1024,2048] "
+    "[--frames 50] [--no-sweeps] [--no-peer] [--ncu] [--json PATH]\n";
+
 Args parseArgs(int argc, char** argv) {
-  Args a;
-  BenchArgs in(argc, argv);
-  a.command = in.commandLine();
-  while (in.next()) {
+  return parseFlags<Args>(argc, argv, kUsage, [](Args& a, BenchArgs& in) {
     const std::string& k = in.flag();
     if (k == "--volumes") {
       a.volumes = parseInts(in.value());
@@ -73,13 +74,10 @@ Args parseArgs(int argc, char** argv) {
     } else if (k == "--no-peer") {
       a.peer = false;
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_cuda_render [--volumes 256,512,1024] [--images 512,1024,2048] "
-                   "[--frames 50] [--no-sweeps] [--no-peer] [--ncu] [--json PATH]\n");
-      std::exit(1);
+      return false;
     }
-  }
-  return a;
+    return true;
+  });
 }
 
 struct Config {
@@ -378,10 +376,6 @@ int run(const Args& a) {
 }  // namespace volcast::bench
 
 int main(int argc, char** argv) {
-  try {
-    return volcast::bench::run(volcast::bench::parseArgs(argc, argv));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_cuda_render: %s\n", e.what());
-    return 3;
-  }
+  using namespace volcast::bench;
+  return benchMain("bench_cuda_render", [&] { return run(parseArgs(argc, argv)); });
 }

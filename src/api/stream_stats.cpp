@@ -4,21 +4,11 @@ namespace volcast {
 
 namespace {
 
+// UnitTiming's fields in their order.
 UnitTiming timingOf(const stream::UnitRecord& u) {
-  UnitTiming t;
-  t.unit = u.unit;
-  t.tileBegin = u.range.tileBegin;
-  t.tileEnd = u.range.tileEnd;
-  t.worker = u.worker;
-  t.segments = u.segments;
-  t.launched = u.launched;
-  t.buildStartMs = u.buildStartMs;
-  t.buildEndMs = u.buildEndMs;
-  t.copyStartMs = u.copyStartMs;
-  t.copyEndMs = u.copyEndMs;
-  t.kernelStartMs = u.kernelStartMs;
-  t.kernelEndMs = u.kernelEndMs;
-  return t;
+  return UnitTiming{u.unit,        u.range.tileBegin, u.range.tileEnd, u.worker,
+                    u.segments,    u.launched,        u.buildStartMs,  u.buildEndMs,
+                    u.copyStartMs, u.copyEndMs,       u.kernelStartMs, u.kernelEndMs};
 }
 
 }  // namespace

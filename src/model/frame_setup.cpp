@@ -95,13 +95,7 @@ core::FrameParams makeFrameParams(const Volume& volume, const Camera& camera,
 }
 
 core::TileGeometry makeTileGeometry(const RenderOptions& o) {
-  core::TileGeometry g;
-  g.tileWidth = o.tileWidth;
-  g.tileHeight = o.tileHeight;
-  g.regionSize = o.regionSize;
-  g.imageWidth = o.width;
-  g.imageHeight = o.height;
-  return g;
+  return core::TileGeometry{o.tileWidth, o.tileHeight, o.regionSize, o.width, o.height};
 }
 
 std::vector<core::Vec4> bakeTransferTable(const TransferFunction& tf, const RenderOptions& o) {

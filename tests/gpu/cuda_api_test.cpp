@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "closed_form_options.h"
 #include "gpu_test_support.h"
 #include "test_seed.h"
 #include "volcast_testing/procedural.h"
@@ -101,13 +102,7 @@ TEST(CudaBackend, DimsOverTheTextureLimitFailClearly) {
       std::make_shared<Volume>(Volume::wrap({1 << 20, 2, 2}, VoxelType::U8, bytes, bytes.get()));
   v->source = "long.raw";
   auto r = Renderer::create(Backend::Cuda);
-  try {
-    r->setVolume(v);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Runtime);
-    EXPECT_NE(std::string(e.what()).find("3D texture limit"), std::string::npos) << e.what();
-  }
+  gputest::expectErrorNaming([&] { r->setVolume(v); }, ErrorKind::Runtime, "3D texture limit");
 }
 
 TEST(CudaBackend, TileNeedingTooManyThreadsIsAUsageError) {
@@ -119,13 +114,9 @@ TEST(CudaBackend, TileNeedingTooManyThreadsIsAUsageError) {
   o.width = o.height = 64;
   o.tileWidth = 64;
   o.tileHeight = 16;  // 1024 threads
-  try {
-    r->render(Camera::orbit(*v, 0, 0), TransferFunction::preset("ct-bone"), o, nullptr);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Usage);
-    EXPECT_NE(std::string(e.what()).find("64x16"), std::string::npos) << e.what();
-  }
+  gputest::expectErrorNaming(
+      [&] { r->render(Camera::orbit(*v, 0, 0), TransferFunction::preset("ct-bone"), o, nullptr); },
+      ErrorKind::Usage, "64x16");
 }
 
 TEST(CudaBackend, EveryPixelIsWrittenAndRendersRepeatBitForBit) {
@@ -165,13 +156,7 @@ TEST(CudaBackend, ConstantBoxMatchesBeerLambert) {
   auto r = Renderer::create(Backend::Cuda);
   r->setVolume(v);
   for (float step : {0.25f, 0.5f, 1.0f, 2.0f}) {
-    RenderOptions o;
-    o.width = o.height = 9;
-    o.shading = false;
-    o.stepVoxels = step;
-    o.terminationAlpha = 1.0f;
-    o.background = {0, 0, 0, 0};
-    const Image img = r->render(cam, tf, o, nullptr);
+    const Image img = r->render(cam, tf, testing::closedFormOptions(step), nullptr);
     const double exact = 1.0 - std::exp(-sigma * 40.0);
     EXPECT_NEAR(img.at(4, 4)[3], exact, sigma * step * (1 - exact) + 1e-4) << "step " << step;
   }

@@ -22,53 +22,15 @@ namespace {
 
 using gputest::Scene;
 
-struct ModeCase {
-  const char* name;
-  RenderMode mode;
-  bool shading;
-};
-constexpr ModeCase kModes[] = {{"dvr-shaded", RenderMode::Dvr, true},
-                               {"dvr-unshaded", RenderMode::Dvr, false},
-                               {"mip", RenderMode::Mip, false},
-                               {"iso-shaded", RenderMode::Iso, true},
-                               {"iso-unshaded", RenderMode::Iso, false}};
-
+// Every mode with every test camera, 100 x 70: not a multiple of the 32 x 4 tile, partial tiles
+// at the edges.
 std::vector<Scene> scenesOf(const std::string& name, std::shared_ptr<Volume> v,
                             const TransferFunction& tf) {
-  std::vector<Scene> out;
-  for (const ModeCase& m : kModes) {
-    for (const auto& [camName, cam] : gputest::testCameras(*v)) {
-      Scene s;
-      s.name = name + "/" + m.name + "/" + camName;
-      s.volume = v;
-      s.camera = cam;
-      s.tf = tf;
-      s.options.width = 100;  // not a multiple of the 32 x 4 tile: partial tiles at the edges
-      s.options.height = 70;
-      s.options.mode = m.mode;
-      s.options.shading = m.shading;
-      if (m.mode == RenderMode::Iso) {
-        const auto [lo, hi] = tf.resolveWindow(*v);
-        s.options.isoValue = lo + 0.45f * (hi - lo);
-      }
-      out.push_back(s);
-    }
-  }
-  return out;
+  return gputest::scenesOf(name, std::move(v), tf, 100, 70, std::size(gputest::kModes));
 }
 
 void expectTextureParity(const Scene& s, const Image& cpu, const Image& gpu) {
-  const gputest::Diff8 d = gputest::compare8(cpu, gpu);
-  std::printf("PARITY texture %-44s psnr %6.1f max8 %3d over2 %.4f maxLin %.5f\n", s.name.c_str(),
-              d.psnr, d.maxAbs, d.fractionOver, d.maxLinear);
-  ASSERT_TRUE(gputest::allFinite(gpu)) << s.name;
-  if (s.options.mode == RenderMode::Iso) {
-    EXPECT_GE(d.psnr, 30.0) << s.name;
-    EXPECT_LE(d.fractionOver, 0.03) << s.name;
-  } else {
-    EXPECT_GE(d.psnr, 50.0) << s.name;
-    EXPECT_LE(d.fractionOver, 0.005) << s.name;
-  }
+  gputest::expectTextureParity("PARITY", 44, s, cpu, gpu);
 }
 
 void expectStrictParity(const Scene& s, const Image& cpu, const Image& gpu) {

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <random>
 #include <string>
@@ -22,6 +23,7 @@
 #include "cpu/cpu_renderer.h"
 #include "cuda/cuda_renderer.h"
 #include "model/frame_setup.h"
+#include "render_scene.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
 #include "volcast/renderer.h"
@@ -86,13 +88,20 @@ inline Volume loadCarotidScalars(const std::string& path) {
   return v;
 }
 
-struct Scene {
-  std::string name;
-  std::shared_ptr<Volume> volume;
-  Camera camera;
-  TransferFunction tf;
-  RenderOptions options;
-};
+using Scene = testing::RenderScene;
+
+// f() must throw volcast::Error of `kind` with a message that names `text`.
+template <class F>
+void expectErrorNaming(F&& f, ErrorKind kind, const std::string& text) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), kind);
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    return;
+  }
+  ADD_FAILURE() << "expected an error naming " << text;
+}
 
 // Cameras: outside (perspective), oblique orthographic, axis-aligned (rays parallel to faces),
 // and one inside the volume looking out.
@@ -109,6 +118,45 @@ inline std::vector<std::pair<std::string, Camera>> testCameras(const Volume& v) 
           {"ortho-120_60", Camera::orbit(v, -120, 60, 1.3f, Projection::Orthographic)},
           {"axis0_0", Camera::orbit(v, 0, 0, 1.1f)},
           {"inside", Camera::lookAt(inside, ahead, {0, 0, 1}, 70.0f)}};
+}
+
+struct ModeCase {
+  const char* name;
+  RenderMode mode;
+  bool shading;
+};
+constexpr ModeCase kModes[] = {{"dvr-shaded", RenderMode::Dvr, true},
+                               {"dvr-unshaded", RenderMode::Dvr, false},
+                               {"mip", RenderMode::Mip, false},
+                               {"iso-shaded", RenderMode::Iso, true},
+                               {"iso-unshaded", RenderMode::Iso, false}};
+
+// The first `modes` of kModes, each with every test camera, named name/mode/camera;
+// isosurfaces at 45 % of the TF's window.
+inline std::vector<Scene> scenesOf(const std::string& name, std::shared_ptr<Volume> v,
+                                   const TransferFunction& tf, int width, int height,
+                                   size_t modes) {
+  std::vector<Scene> out;
+  for (size_t i = 0; i < std::min(modes, std::size(kModes)); ++i) {
+    const ModeCase& m = kModes[i];
+    for (const auto& [camName, cam] : testCameras(*v)) {
+      Scene s;
+      s.name = name + "/" + m.name + "/" + camName;
+      s.volume = v;
+      s.camera = cam;
+      s.tf = tf;
+      s.options.width = width;
+      s.options.height = height;
+      s.options.mode = m.mode;
+      s.options.shading = m.shading;
+      if (m.mode == RenderMode::Iso) {
+        const auto [lo, hi] = tf.resolveWindow(*v);
+        s.options.isoValue = lo + 0.45f * (hi - lo);
+      }
+      out.push_back(s);
+    }
+  }
+  return out;
 }
 
 inline Image renderCpu(const Scene& s, const core::WorklistView* wl = nullptr) {
@@ -198,6 +246,24 @@ inline bool allFinite(const Image& img) {
     if (!std::isfinite(img.data()[i])) return false;
   }
   return true;
+}
+
+// The texture path against a reference: a line for the log ("LABEL texture NAME psnr ...", the
+// name padded to `width`), then PSNR and the share of 8-bit codes off by more than 2 within the
+// texture filter's tolerance (looser for isosurfaces, whose hits move with the filter).
+inline void expectTextureParity(const char* label, int width, const Scene& s,
+                                const Image& reference, const Image& gpu) {
+  const Diff8 d = compare8(reference, gpu);
+  std::printf("%s texture %-*s psnr %6.1f max8 %3d over2 %.4f maxLin %.5f\n", label, width,
+              s.name.c_str(), d.psnr, d.maxAbs, d.fractionOver, d.maxLinear);
+  ASSERT_TRUE(allFinite(gpu)) << s.name;
+  if (s.options.mode == RenderMode::Iso) {
+    EXPECT_GE(d.psnr, 30.0) << s.name;
+    EXPECT_LE(d.fractionOver, 0.03) << s.name;
+  } else {
+    EXPECT_GE(d.psnr, 50.0) << s.name;
+    EXPECT_LE(d.fractionOver, 0.005) << s.name;
+  }
 }
 
 // Work lists built by hand in the core/worklist.h layout: for each region, the hull of its

@@ -26,38 +26,10 @@ namespace {
 
 using gputest::Scene;
 
-struct ModeCase {
-  const char* name;
-  RenderMode mode;
-  bool shading;
-};
-constexpr ModeCase kModes[] = {{"dvr-shaded", RenderMode::Dvr, true},
-                               {"dvr-unshaded", RenderMode::Dvr, false},
-                               {"mip", RenderMode::Mip, false},
-                               {"iso-shaded", RenderMode::Iso, true}};
-
+// The modes but the unshaded isosurface, with every test camera.
 std::vector<Scene> scenesOf(const std::string& name, std::shared_ptr<Volume> v,
                             const TransferFunction& tf, int width = 96, int height = 72) {
-  std::vector<Scene> out;
-  for (const ModeCase& m : kModes) {
-    for (const auto& [camName, cam] : gputest::testCameras(*v)) {
-      Scene s;
-      s.name = name + "/" + m.name + "/" + camName;
-      s.volume = v;
-      s.camera = cam;
-      s.tf = tf;
-      s.options.width = width;
-      s.options.height = height;
-      s.options.mode = m.mode;
-      s.options.shading = m.shading;
-      if (m.mode == RenderMode::Iso) {
-        const auto [lo, hi] = tf.resolveWindow(*v);
-        s.options.isoValue = lo + 0.45f * (hi - lo);
-      }
-      out.push_back(s);
-    }
-  }
-  return out;
+  return gputest::scenesOf(name, std::move(v), tf, width, height, 4);
 }
 
 std::unique_ptr<Renderer> brickedRenderer(const std::shared_ptr<Volume>& v, uint64_t budget,
@@ -85,17 +57,7 @@ void expectStrict(const Scene& s, const Image& cpu, const Image& gpu) {
 }
 
 void expectTextureParity(const Scene& s, const Image& inCore, const Image& bricked) {
-  const gputest::Diff8 d = gputest::compare8(inCore, bricked);
-  std::printf("OOC texture %-46s psnr %6.1f max8 %3d over2 %.4f maxLin %.5f\n", s.name.c_str(),
-              d.psnr, d.maxAbs, d.fractionOver, d.maxLinear);
-  ASSERT_TRUE(gputest::allFinite(bricked)) << s.name;
-  if (s.options.mode == RenderMode::Iso) {
-    EXPECT_GE(d.psnr, 30.0) << s.name;
-    EXPECT_LE(d.fractionOver, 0.03) << s.name;
-  } else {
-    EXPECT_GE(d.psnr, 50.0) << s.name;
-    EXPECT_LE(d.fractionOver, 0.005) << s.name;
-  }
+  gputest::expectTextureParity("OOC", 46, s, inCore, bricked);
 }
 
 void printFrame(const Renderer& r, const std::string& name) {

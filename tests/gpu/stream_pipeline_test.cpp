@@ -13,6 +13,7 @@
 #include "api/cuda_pipeline_backend.h"
 #include "cuda/gpu_worklist_builder.h"
 #include "gpu_test_support.h"
+#include "segment_text.h"
 #include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
@@ -152,15 +153,7 @@ TEST(StreamPipeline, StrictPathSerialScheduleAndReuseGiveTheSameBits) {
   EXPECT_FALSE(third.streaming.reused);
 }
 
-std::string listText(const core::RaySegment* s, uint32_t n) {
-  std::string out;
-  char buf[64];
-  for (uint32_t i = 0; i < n; ++i) {
-    std::snprintf(buf, sizeof buf, "[%.9g, %.9g]", double(s[i].t0), double(s[i].t1));
-    out += buf;
-  }
-  return out;
-}
+using testing::listText;
 
 // GPU stage 1 against the CPU builder, region by region.
 void compareGpuAndCpuLists(const Volume& v, const Camera& cam, RenderOptions o, EssMode ess,

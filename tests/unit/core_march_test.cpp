@@ -140,11 +140,11 @@ float fieldAt(const LinearScene& s, core::Vec3 idx) {
   return s.c0 + core::dot(s.c, idx);
 }
 
-TEST(CoreMarch, MipOfALinearFieldIsItsMaximumAlongTheRay) {
-  const LinearScene s = linearScene(RenderMode::Mip, 0);
-  core::DenseGrid<float> g{s.volume->as<float>(), s.frame.dims, 1.0f};
-  const core::TableClassifier classify{s.table.data(), int(s.table.size())};
-  int hit = 0;
+// Marches every pixel ray that enters the box over its whole box interval, then f(x, y, ray,
+// state).
+template <class F>
+void marchEveryPixel(const LinearScene& s, const core::DenseGrid<float>& g,
+                     const core::TableClassifier& classify, F&& f) {
   for (int y = 0; y < s.frame.camera.height; ++y) {
     for (int x = 0; x < s.frame.camera.width; ++x) {
       const core::PixelRay r = core::setupPixelRay(s.frame, x, y);
@@ -152,20 +152,31 @@ TEST(CoreMarch, MipOfALinearFieldIsItsMaximumAlongTheRay) {
       core::RayState st;
       core::marchSegment(g, classify, s.frame.march, r.index, r.world.dir, r.tBase, r.box.t0,
                          r.box.t1, st);
-      if (st.samples == 0) continue;
-      ++hit;
-      // A linear function peaks at an end of the segment; the last lattice sample is at most
-      // one step short of it, so the error is at most |grad f . dir| * dt.
-      const float f0 = fieldAt(s, core::pointAt(r.index, r.box.t0));
-      const float f1 = fieldAt(s, core::pointAt(r.index, r.box.t1));
-      const float slope = std::fabs(core::dot(s.c, r.index.dir));
-      EXPECT_LE(st.maxValue, std::max(f0, f1) + 1e-5f);
-      EXPECT_GE(st.maxValue, std::max(f0, f1) - slope * s.frame.march.dt - 1e-5f);
-      // The pixel shows the identity TF at that maximum.
-      const core::Vec4 px = core::renderPixelNoSkip(g, classify, s.frame, x, y, nullptr);
-      EXPECT_NEAR(px.x, st.maxValue / 2.5f, 1e-5f);
+      f(x, y, r, st);
     }
   }
+}
+
+TEST(CoreMarch, MipOfALinearFieldIsItsMaximumAlongTheRay) {
+  const LinearScene s = linearScene(RenderMode::Mip, 0);
+  core::DenseGrid<float> g{s.volume->as<float>(), s.frame.dims, 1.0f};
+  const core::TableClassifier classify{s.table.data(), int(s.table.size())};
+  int hit = 0;
+  marchEveryPixel(
+      s, g, classify, [&](int x, int y, const core::PixelRay& r, const core::RayState& st) {
+        if (st.samples == 0) return;
+        ++hit;
+        // A linear function peaks at an end of the segment; the last lattice sample is at most
+        // one step short of it, so the error is at most |grad f . dir| * dt.
+        const float f0 = fieldAt(s, core::pointAt(r.index, r.box.t0));
+        const float f1 = fieldAt(s, core::pointAt(r.index, r.box.t1));
+        const float slope = std::fabs(core::dot(s.c, r.index.dir));
+        EXPECT_LE(st.maxValue, std::max(f0, f1) + 1e-5f);
+        EXPECT_GE(st.maxValue, std::max(f0, f1) - slope * s.frame.march.dt - 1e-5f);
+        // The pixel shows the identity TF at that maximum.
+        const core::Vec4 px = core::renderPixelNoSkip(g, classify, s.frame, x, y, nullptr);
+        EXPECT_NEAR(px.x, st.maxValue / 2.5f, 1e-5f);
+      });
   EXPECT_GT(hit, 300);
 }
 
@@ -175,32 +186,26 @@ TEST(CoreMarch, IsosurfaceHitDepthMatchesTheAnalyticPlane) {
   core::DenseGrid<float> g{s.volume->as<float>(), s.frame.dims, 1.0f};
   const core::TableClassifier classify{s.table.data(), int(s.table.size())};
   int hits = 0, misses = 0;
-  for (int y = 0; y < s.frame.camera.height; ++y) {
-    for (int x = 0; x < s.frame.camera.width; ++x) {
-      const core::PixelRay r = core::setupPixelRay(s.frame, x, y);
-      if (core::isEmpty(r.box)) continue;
-      core::RayState st;
-      core::marchSegment(g, classify, s.frame.march, r.index, r.world.dir, r.tBase, r.box.t0,
-                         r.box.t1, st);
-      // f(o + d t) = iso on the ray: t* = (iso - f(o)) / (c . d), in the same t as the world ray.
-      const float tStar = (iso - fieldAt(s, r.index.origin)) / core::dot(s.c, r.index.dir);
-      const int kFirst = int(std::ceil((r.box.t0 - r.tBase) / s.frame.march.dt));
-      const int kLast = int(std::floor((r.box.t1 - r.tBase) / s.frame.march.dt));
-      const float tFirst = r.tBase + kFirst * s.frame.march.dt;
-      const float tLast = r.tBase + kLast * s.frame.march.dt;
-      if (tStar > tFirst + 1e-3f && tStar < tLast - 1e-3f) {
-        ASSERT_TRUE(st.done) << "pixel " << x << "," << y << " missed the plane at t " << tStar;
-        // Eight bisection steps shrink the bracket to dt / 256.
-        EXPECT_NEAR(st.hitT, tStar, s.frame.march.dt / 256.0f + 1e-4f);
-        EXPECT_EQ(st.acc.w, 1.0f);
-        ++hits;
-      } else if (tStar < tFirst - 1e-3f || tStar > tLast + 1e-3f) {
-        EXPECT_FALSE(st.done) << "pixel " << x << "," << y << " hit a plane it cannot see";
-        EXPECT_EQ(st.hitT, -1.0f);
-        ++misses;
-      }
-    }
-  }
+  marchEveryPixel(
+      s, g, classify, [&](int x, int y, const core::PixelRay& r, const core::RayState& st) {
+        // f(o + d t) = iso on the ray: t* = (iso - f(o)) / (c . d), in the same t as the world ray.
+        const float tStar = (iso - fieldAt(s, r.index.origin)) / core::dot(s.c, r.index.dir);
+        const int kFirst = int(std::ceil((r.box.t0 - r.tBase) / s.frame.march.dt));
+        const int kLast = int(std::floor((r.box.t1 - r.tBase) / s.frame.march.dt));
+        const float tFirst = r.tBase + kFirst * s.frame.march.dt;
+        const float tLast = r.tBase + kLast * s.frame.march.dt;
+        if (tStar > tFirst + 1e-3f && tStar < tLast - 1e-3f) {
+          ASSERT_TRUE(st.done) << "pixel " << x << "," << y << " missed the plane at t " << tStar;
+          // Eight bisection steps shrink the bracket to dt / 256.
+          EXPECT_NEAR(st.hitT, tStar, s.frame.march.dt / 256.0f + 1e-4f);
+          EXPECT_EQ(st.acc.w, 1.0f);
+          ++hits;
+        } else if (tStar < tFirst - 1e-3f || tStar > tLast + 1e-3f) {
+          EXPECT_FALSE(st.done) << "pixel " << x << "," << y << " hit a plane it cannot see";
+          EXPECT_EQ(st.hitT, -1.0f);
+          ++misses;
+        }
+      });
   EXPECT_GT(hits, 200);
   EXPECT_GT(misses, 50);
 }

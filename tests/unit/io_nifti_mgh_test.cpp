@@ -11,6 +11,7 @@ namespace {
 
 using iotest::expectBadInput;
 using iotest::TempDir;
+using iotest::worldOf;
 
 // Little- or big-endian field writer into a fixed-size header.
 class Bytes {
@@ -61,16 +62,6 @@ struct Nifti1 {
     return h.str();
   }
 };
-
-// The world position (LPS) of output voxel (x,y,z).
-std::array<double, 3> worldOf(const Volume& v, int64_t x, int64_t y, int64_t z) {
-  const double idx[3] = {double(x), double(y), double(z)};
-  std::array<double, 3> w{v.origin[0], v.origin[1], v.origin[2]};
-  for (int r = 0; r < 3; ++r)
-    for (int a = 0; a < 3; ++a)
-      w[r] += double(v.direction[r * 3 + a]) * v.spacing[a] * idx[a];
-  return w;
-}
 
 TEST(Nifti, SformPermutationIsPreservedVoxelByVoxel) {
   VOLCAST_REQUIRE_FORMAT("nifti");

@@ -11,21 +11,14 @@
 namespace volcast::io {
 namespace {
 
+using iotest::worldOf;
+
 std::array<double, 3> worldOf(const FileGeometry& g, int64_t i, int64_t j, int64_t k) {
   const double idx[3] = {double(i), double(j), double(k)};
   std::array<double, 3> w = g.origin;
   for (int r = 0; r < 3; ++r)
     for (int a = 0; a < 3; ++a)
       w[r] += g.direction[r * 3 + a] * g.spacing[a] * idx[a];
-  return w;
-}
-
-std::array<double, 3> worldOf(const Volume& v, int64_t x, int64_t y, int64_t z) {
-  const double idx[3] = {double(x), double(y), double(z)};
-  std::array<double, 3> w{v.origin[0], v.origin[1], v.origin[2]};
-  for (int r = 0; r < 3; ++r)
-    for (int a = 0; a < 3; ++a)
-      w[r] += double(v.direction[r * 3 + a]) * v.spacing[a] * idx[a];
   return w;
 }
 

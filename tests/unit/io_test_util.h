@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -144,6 +145,16 @@ inline double renderCoverage(const Volume& v, int size = 64) {
     for (int x = 0; x < size; ++x)
       if (img.at(x, y)[3] > 0.02f) ++lit;
   return double(lit) / (size * size);
+}
+
+// The world position (LPS) of output voxel (x,y,z): origin + D * (index * spacing).
+inline std::array<double, 3> worldOf(const Volume& v, int64_t x, int64_t y, int64_t z) {
+  const double idx[3] = {double(x), double(y), double(z)};
+  std::array<double, 3> w{v.origin[0], v.origin[1], v.origin[2]};
+  for (int r = 0; r < 3; ++r)
+    for (int a = 0; a < 3; ++a)
+      w[r] += double(v.direction[r * 3 + a]) * v.spacing[a] * idx[a];
+  return w;
 }
 
 }  // namespace volcast::iotest

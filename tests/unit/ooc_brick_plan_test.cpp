@@ -25,6 +25,20 @@ core::BrickLayout layoutOf(const Volume& v, int shift, int apron = 1) {
   return core::makeBrickLayout({int(v.dims().x), int(v.dims().y), int(v.dims().z)}, shift, apron);
 }
 
+// Every pixel ray of the frame that enters the volume box: f(x, y, ray, k0, k1), k0..k1 its
+// lattice samples.
+template <class F>
+void forEachPixelRay(const core::FrameParams& f, F&& fn) {
+  for (int y = 0; y < f.tiles.imageHeight; ++y) {
+    for (int x = 0; x < f.tiles.imageWidth; ++x) {
+      const core::PixelRay r = core::setupPixelRay(f, x, y);
+      if (core::isEmpty(r.box)) continue;
+      fn(x, y, r, core::firstLatticeIndex(r.box.t0, r.tBase, f.march.dt),
+         core::lastLatticeIndex(r.box.t1, r.tBase, f.march.dt));
+    }
+  }
+}
+
 TEST(OocPlan, BrickRangesAreTheOctreeNodesOfSideB) {
   const Volume v = testing::randomVolume({37, 20, 9}, VoxelType::U8, 3);
   const core::BrickLayout l = layoutOf(v, 3);
@@ -106,25 +120,19 @@ TEST(OocPlan, EveryBrickAContributingSampleLiesInIsRequested) {
     EXPECT_EQ(needed.size(), needs.needed.size()) << "each brick once";
     const core::TableClassifier classify{table.data(), int(table.size())};
     int contributing = 0;
-    for (int y = 0; y < o.height; ++y) {
-      for (int x = 0; x < o.width; ++x) {
-        const core::PixelRay r = core::setupPixelRay(f, x, y);
-        if (core::isEmpty(r.box)) continue;
-        const int k0 = core::firstLatticeIndex(r.box.t0, r.tBase, f.march.dt);
-        const int k1 = core::lastLatticeIndex(r.box.t1, r.tBase, f.march.dt);
-        for (int k = k0; k <= k1; ++k) {
-          const core::Vec3 p = core::stepPosition(r.index, r.tBase, f.march.dt, k);
-          const float s = grid.sample(p);
-          const core::Vec4 c =
-              classify(core::normalizeScalar(s, f.march.windowLo, f.march.windowInvWidth));
-          if (!(c.w > 0.0f)) continue;
-          ++contributing;
-          const uint32_t b = l.brickId(core::brickOfPosition(l, p));
-          ASSERT_TRUE(needed.count(b)) << "trial " << trial << " pixel " << x << "," << y;
-          EXPECT_EQ(needs.baseEntries[b], core::kBrickMissing);
-        }
+    forEachPixelRay(f, [&](int x, int y, const core::PixelRay& r, int k0, int k1) {
+      for (int k = k0; k <= k1; ++k) {
+        const core::Vec3 p = core::stepPosition(r.index, r.tBase, f.march.dt, k);
+        const float s = grid.sample(p);
+        const core::Vec4 c =
+            classify(core::normalizeScalar(s, f.march.windowLo, f.march.windowInvWidth));
+        if (!(c.w > 0.0f)) continue;
+        ++contributing;
+        const uint32_t b = l.brickId(core::brickOfPosition(l, p));
+        ASSERT_TRUE(needed.count(b)) << "trial " << trial << " pixel " << x << "," << y;
+        EXPECT_EQ(needs.baseEntries[b], core::kBrickMissing);
       }
-    }
+    });
     for (uint32_t b = 0; b < l.brickCount(); ++b) {
       if (needs.baseEntries[b] == core::kBrickConstant) {
         EXPECT_FALSE(rt.needed(br.ranges[b])) << "constant bricks are empty under the TF";
@@ -216,26 +224,20 @@ TEST(OocPlan, TheVisibilityKeyStrictlyIncreasesAlongEveryRay) {
     const Camera cam =
         trial % 3 == 0 ? testing::insideCamera(rng, *v) : testing::randomOrbitCamera(rng, *v);
     const core::FrameParams f = makeFrameParams(*v, cam, tf, o);
-    for (int y = 0; y < o.height; ++y) {
-      for (int x = 0; x < o.width; ++x) {
-        const core::PixelRay r = core::setupPixelRay(f, x, y);
-        if (core::isEmpty(r.box)) continue;
-        const int k0 = core::firstLatticeIndex(r.box.t0, r.tBase, f.march.dt);
-        const int k1 = core::lastLatticeIndex(r.box.t1, r.tBase, f.march.dt);
-        int64_t prevKey = -1;
-        Int3 prev{-1, -1, -1};
-        for (int k = k0; k <= k1; ++k) {
-          const Int3 b =
-              core::brickOfPosition(l, core::stepPosition(r.index, r.tBase, f.march.dt, k));
-          if (core::sameBrick(b, prev)) continue;
-          const int64_t key = accel::brickVisibilityKey(l, f, b);
-          ASSERT_GT(key, prevKey) << "trial " << trial << " pixel " << x << "," << y;
-          prevKey = key;
-          prev = b;
-          ++changes;
-        }
+    forEachPixelRay(f, [&](int x, int y, const core::PixelRay& r, int k0, int k1) {
+      int64_t prevKey = -1;
+      Int3 prev{-1, -1, -1};
+      for (int k = k0; k <= k1; ++k) {
+        const Int3 b =
+            core::brickOfPosition(l, core::stepPosition(r.index, r.tBase, f.march.dt, k));
+        if (core::sameBrick(b, prev)) continue;
+        const int64_t key = accel::brickVisibilityKey(l, f, b);
+        ASSERT_GT(key, prevKey) << "trial " << trial << " pixel " << x << "," << y;
+        prevKey = key;
+        prev = b;
+        ++changes;
       }
-    }
+    });
     const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
     const accel::OpacityRangeTable rt =
         accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march, 1.0f);

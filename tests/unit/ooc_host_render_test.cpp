@@ -17,6 +17,7 @@
 #include "cpu/brick_host_renderer.h"
 #include "cpu/cpu_renderer.h"
 #include "model/frame_setup.h"
+#include "render_scene.h"
 #include "test_support.h"
 #include "volcast/error.h"
 #include "volcast_testing/image_metrics.h"
@@ -25,13 +26,7 @@
 namespace volcast {
 namespace {
 
-struct Scene {
-  std::string name;
-  std::shared_ptr<Volume> volume;
-  Camera camera;
-  TransferFunction tf;
-  RenderOptions options;
-};
+using Scene = testing::RenderScene;
 
 Scene makeScene(std::string name, std::shared_ptr<Volume> volume, const Camera& camera,
                 const TransferFunction& tf, int width, int height) {

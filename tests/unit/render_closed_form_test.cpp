@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "closed_form_options.h"
 #include "core/camera_frame.h"
 
 #include "volcast/renderer.h"
@@ -38,13 +39,7 @@ std::vector<float> centralAlphas(const BoxScene& s, const std::vector<float>& st
   r->setVolume(s.volume);
   std::vector<float> out;
   for (float step : steps) {
-    RenderOptions o;
-    o.width = o.height = 9;
-    o.shading = false;
-    o.stepVoxels = step;
-    o.terminationAlpha = 1.0f;
-    o.background = {0, 0, 0, 0};
-    out.push_back(r->render(s.camera, s.tf, o, nullptr).at(4, 4)[3]);
+    out.push_back(r->render(s.camera, s.tf, testing::closedFormOptions(step), nullptr).at(4, 4)[3]);
   }
   return out;
 }

@@ -19,6 +19,7 @@
 #include "api/unit_list_builders.h"
 #include "model/frame_setup.h"
 #include "stream/frame_loop.h"
+#include "stream_test_scene.h"
 #include "test_seed.h"
 #include "volcast/error.h"
 #include "volcast_testing/procedural.h"
@@ -154,25 +155,7 @@ class HostDevice final : public StreamDevice {
   int cap_ = 1;
 };
 
-struct Scene {
-  Volume volume;
-  accel::MinMaxOctree tree;
-  core::FrameParams frame;
-  std::vector<core::Vec4> table;
-  accel::OpacityRangeTable ranges;
-  Scene(int w, int h, uint32_t seed)
-      : volume(testing::sparseBlobs(48, 10, seed)), tree(accel::MinMaxOctree::build(volume)) {
-    RenderOptions o;
-    o.width = w;
-    o.height = h;
-    const TransferFunction tf = TransferFunction::preset("cool-warm");
-    frame = makeFrameParams(volume, Camera::orbit(volume, 35, 25), tf, o);
-    table = bakeTransferTable(tf, o);
-    ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), frame.march);
-  }
-  int tiles() const { return frame.tiles.tileCount(); }
-  int regionsPerTile() const { return frame.tiles.regionsPerTile(); }
-};
+using Scene = StreamScene;
 
 Lists wholeFrame(const Scene& s, const accel::WorklistBuildOptions& wo) {
   accel::Worklist whole;

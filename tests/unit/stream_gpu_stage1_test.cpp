@@ -19,6 +19,7 @@
 #include "accel_test_scenes.h"
 #include "cuda/gpu_worklist_builder.h"
 #include "model/frame_setup.h"
+#include "segment_text.h"
 #include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
@@ -40,15 +41,7 @@ DeviceViews viewsOf(const accel::MinMaxOctree& t, const std::vector<core::Vec4>&
   return v;
 }
 
-std::string listText(const core::RaySegment* s, uint32_t n) {
-  std::string out;
-  char buf[64];
-  for (uint32_t i = 0; i < n; ++i) {
-    std::snprintf(buf, sizeof buf, "[%.9g, %.9g]", double(s[i].t0), double(s[i].t1));
-    out += buf;
-  }
-  return out;
-}
+using volcast::testing::listText;
 
 struct Case {
   std::string what;

@@ -22,6 +22,7 @@
 #include "model/frame_setup.h"
 #include "stream/pipeline_plan.h"
 #include "stream/pipeline_scheduler.h"
+#include "stream_test_scene.h"
 #include "test_seed.h"
 #include "volcast_testing/procedural.h"
 
@@ -107,23 +108,7 @@ class FakeCopyEngine {
   std::thread thread_;
 };
 
-struct Scene {
-  Volume volume;
-  accel::MinMaxOctree tree;
-  core::FrameParams frame;
-  std::vector<core::Vec4> table;
-  accel::OpacityRangeTable ranges;
-  Scene(int w, int h, uint32_t seed)
-      : volume(testing::sparseBlobs(48, 10, seed)), tree(accel::MinMaxOctree::build(volume)) {
-    RenderOptions o;
-    o.width = w;
-    o.height = h;
-    const TransferFunction tf = TransferFunction::preset("cool-warm");
-    frame = makeFrameParams(volume, Camera::orbit(volume, 35, 25), tf, o);
-    table = bakeTransferTable(tf, o);
-    ranges = accel::OpacityRangeTable::build(table.data(), int(table.size()), frame.march);
-  }
-};
+using Scene = StreamScene;
 
 void runAndCompare(const Scene& s, int unitTiles, int workers, int slotCount, EssMode mode,
                    uint32_t seed) {
