@@ -12,7 +12,7 @@ if(VOLCAST_WITH_MPI)
   add_executable(bench_mpi mpi/bench_mpi.cpp)
   set_target_properties(bench_mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   target_link_libraries(bench_mpi PRIVATE volcast::volcast volcast_dist volcast_testing
-                        nlohmann_json::nlohmann_json volcast_warnings)
+                        MPI::MPI_CXX nlohmann_json::nlohmann_json volcast_warnings)
 endif()
 if(TARGET volcast_cuda AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cuda/CMakeLists.txt)
   add_subdirectory(cuda)

@@ -24,7 +24,9 @@ install(TARGETS volcast_shared EXPORT volcastTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set_target_properties(volcast_cli PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
 install(TARGETS volcast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/volcast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# distributed.h (MPI) is implemented by volcast_dist, which libvolcast.so does not carry yet.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/volcast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN distributed.h EXCLUDE)
 
 set(_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/volcast)
 install(EXPORT volcastTargets NAMESPACE volcast:: DESTINATION ${_cmake_dir})

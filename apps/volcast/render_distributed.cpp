@@ -68,12 +68,13 @@ void printReport(const DistributedJob& j, const MpiSession& s, const Distributed
   if (!j.stats) return;
   std::printf(
       "  volume %s %lldx%lldx%lld %s, %d ghost layers; %s\n"
-      "  local render %.2f..%.2f ms over ranks, composite %.2f ms (IceT %.2f ms, %s), finish "
+      "  local render %.2f..%.2f ms over ranks, composite %.2f ms (IceT %.2f ms, of which "
+      "exchanges and blending %.2f ms; %s), finish "
       "%.2f ms\n  sent while compositing: %.1f KiB by the busiest rank, %.1f KiB in all\n",
       v.source.c_str(), (long long)v.whole.x, (long long)v.whole.y, (long long)v.whole.z,
       std::string(toString(v.type)).c_str(), v.ghost, v.reading.c_str(), st.renderMsMin,
-      st.renderMsMax, st.compositeWallMs, st.compositeMs, st.strategy.c_str(), st.finishMs,
-      st.bytesSentMax / 1024.0, st.bytesSentTotal / 1024.0);
+      st.renderMsMax, st.compositeWallMs, st.icetMs, st.icetCompositeMs, st.strategy.c_str(),
+      st.finishMs, st.bytesSentMax / 1024.0, st.bytesSentTotal / 1024.0);
 }
 
 int run(const MpiSession& s, const DistributedJob& j) {

@@ -1,11 +1,15 @@
 // Data-parallel rendering benchmark (docs/distributed.md), run under mpirun: each rank reads
 // its part of a raw file in ranges, then per image size one warm-up frame and --frames timed
-// frames; per frame the slowest rank's local render, rank 0's composite (wall, and IceT's own
-// time) and the bytes each rank sent while compositing. Rank 0 prints a table row per size and
-// appends JSON lines. A second form writes the procedural volume the runs read:
+// frames; per frame the slowest (and fastest) rank's local render, the ranks' CPU time (max,
+// sum), rank 0's composite (wall, and IceT's own time) and the bytes the busiest rank sent. Rank 0
+// prints a table row per size and appends JSON lines. A second form writes the procedural volume
+// the runs read:
 //   mpirun -np N bench_mpi FILE --dims X,Y,Z [--type u8] [--sizes 512,1024] [--frames 5]
 //                          [--mode dvr|mip|iso] [--camera AZ,EL] [--threads T] [--json PATH]
 //   bench_mpi --write FILE --n N        (the 12-Gaussian u8 field of issue 11, N^3)
+#include <mpi.h>
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -17,6 +21,7 @@
 #include <vector>
 
 #include "volcast/distributed.h"
+#include "volcast/error.h"
 #include "volcast/io.h"
 #include "volcast/mapped_volume.h"
 #include "volcast_testing/procedural.h"
@@ -93,6 +98,30 @@ int writeVolume(const Args& a) {
   return 0;
 }
 
+double cpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+
+// Per frame: rank 0's view of the job.
+struct Series {
+  std::vector<double> frame, render, renderMin, cpuMax, cpuSum, compose, icet, icetComposite, bytes,
+      bytesTotal;
+  void add(const volcast::DistributedStats& st, double cpuMaxMs, double cpuSumMs) {
+    frame.push_back(st.totalMs);
+    render.push_back(st.renderMsMax);
+    renderMin.push_back(st.renderMsMin);
+    cpuMax.push_back(cpuMaxMs);
+    cpuSum.push_back(cpuSumMs);
+    compose.push_back(st.compositeWallMs);
+    icet.push_back(st.icetMs);
+    icetComposite.push_back(st.icetCompositeMs);
+    bytes.push_back(double(st.bytesSentMax));
+    bytesTotal.push_back(double(st.bytesSentTotal));
+  }
+};
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -126,38 +155,47 @@ int main(int argc, char** argv) {
     const Camera cam = Camera::orbit(whole, float(a.camera[0]), float(a.camera[1]));
     const TransferFunction tf = TransferFunction::preset("ct-soft-bone");
     if (s.rank() == 0) {
-      std::printf("%5s %6s %11s %11s %11s %11s %12s  (%s, %lldx%lldx%lld, read %.0f ms)\n", "ranks",
-                  "image", "frame ms", "render max", "composite", "IceT ms", "sent/rank KiB",
-                  a.mode.c_str(), (long long)raw.dims.x, (long long)raw.dims.y,
+      std::printf("%5s %6s %9s %9s %9s %9s %9s %9s %9s %10s  (%s, %lldx%lldx%lld, read %.0f ms)\n",
+                  "ranks", "image", "frame", "render", "(min)", "cpu max", "cpu sum", "compose",
+                  "IceT", "KiB/rank", a.mode.c_str(), (long long)raw.dims.x, (long long)raw.dims.y,
                   (long long)raw.dims.z, readMs);
     }
     for (long size : a.sizes) {
       o.width = o.height = int(size);
       DistributedStats st;
       r.render(cam, tf, o, &st);  // warm-up: the fast path's padded copy, the skip grid
-      std::vector<double> frame, render, comp, icet, bytes;
+      Series m;
       for (int f = 0; f < a.frames; ++f) {
+        const double cpu0 = cpuMs();
         r.render(cam, tf, o, &st);
-        frame.push_back(st.totalMs);
-        render.push_back(st.renderMsMax);
-        comp.push_back(st.compositeWallMs);
-        icet.push_back(st.compositeMs);
-        bytes.push_back(double(st.bytesSentMax));
+        // CPU time of each rank's frame (all its threads): steadier than wall time on a
+        // shared machine; the sum over ranks is the work, the max the critical path.
+        const double cpu = cpuMs() - cpu0;
+        double cpuMax = 0, cpuSum = 0;
+        MPI_Reduce(&cpu, &cpuMax, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+        MPI_Reduce(&cpu, &cpuSum, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+        m.add(st, cpuMax, cpuSum);
       }
       if (s.rank() != 0) continue;
-      std::printf("%5d %6ld %11.1f %11.1f %11.2f %11.2f %12.1f\n", s.size(), size, median(frame),
-                  median(render), median(comp), median(icet), median(bytes) / 1024.0);
+      std::printf("%5d %6ld %9.1f %9.1f %9.1f %9.1f %9.1f %9.2f %9.2f %10.1f\n", s.size(), size,
+                  median(m.frame), median(m.render), median(m.renderMin), median(m.cpuMax),
+                  median(m.cpuSum), median(m.compose), median(m.icet), median(m.bytes) / 1024.0);
       nlohmann::json j = {{"ranks", s.size()},
                           {"image", size},
                           {"volume", a.dims},
                           {"type", a.type},
                           {"mode", a.mode},
                           {"frames", a.frames},
-                          {"frame_ms", median(frame)},
-                          {"render_ms_max", median(render)},
-                          {"composite_ms", median(comp)},
-                          {"icet_composite_ms", median(icet)},
-                          {"bytes_sent_max", median(bytes)},
+                          {"frame_ms", median(m.frame)},
+                          {"render_ms_max", median(m.render)},
+                          {"render_ms_min", median(m.renderMin)},
+                          {"cpu_ms_max", median(m.cpuMax)},
+                          {"cpu_ms_sum", median(m.cpuSum)},
+                          {"composite_wall_ms", median(m.compose)},
+                          {"icet_ms", median(m.icet)},
+                          {"icet_composite_ms", median(m.icetComposite)},
+                          {"bytes_sent_max", median(m.bytes)},
+                          {"bytes_sent_total", median(m.bytesTotal)},
                           {"strategy", st.strategy},
                           {"read_ms", readMs},
                           {"threads_per_rank", st.local.threads},

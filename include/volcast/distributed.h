@@ -90,8 +90,9 @@ struct DistributedStats {
   double totalMs = 0;          // render() on rank 0, wall
   double renderMsMax = 0;      // the slowest rank's local render
   double renderMsMin = 0;      // the fastest rank's
-  double compositeMs = 0;      // IceT's own compositing time on rank 0
-  double compositeWallMs = 0;  // rank 0, from its layer to the image (waits for slower ranks)
+  double compositeWallMs = 0;  // rank 0, from the agreed layers to the composited image
+  double icetMs = 0;           // rank 0: all of icetCompositeImage (ICET_TOTAL_DRAW_TIME)
+  double icetCompositeMs = 0;  // rank 0: its exchanges and blending (ICET_COMPOSITE_TIME)
   double finishMs = 0;         // rank 0: MIP classification and background
   uint64_t bytesSentMax = 0;   // the most any rank sent while compositing
   uint64_t bytesSentTotal = 0;

@@ -129,8 +129,10 @@ Image DistributedRenderer::render(const Camera& camera, const TransferFunction& 
                                     toIndex(cf.forward, v, true), cf.orthographic != 0);
   req.projection = dist::screenProjection(cf, reachOf(cf, v));
   boundsOf(req, cf, v, o);
+  // One rank: its layer is the composite (IceT would only copy it).
   const dist::CompositeResult cr =
-      collectively(comm, [&] { return s_->compositor->composite(req); });
+      s.size() == 1 ? dist::CompositeResult{layer, 0.0, 0.0, 0, "none (1 rank)"}
+                    : collectively(comm, [&] { return s_->compositor->composite(req); });
 
   const auto composited = std::chrono::steady_clock::now();
   Image image;
@@ -146,7 +148,8 @@ Image DistributedRenderer::render(const Camera& camera, const TransferFunction& 
     stats->ranks = s.size();
     stats->renderMsMax = reduced[0];
     stats->renderMsMin = -reduced[1];
-    stats->compositeMs = cr.compositeMs;
+    stats->icetMs = cr.icetMs;
+    stats->icetCompositeMs = cr.compositeMs;
     stats->compositeWallMs = Ms(composited - rendered).count();
     stats->finishMs = Ms(end - composited).count();
     stats->totalMs = Ms(end - start).count();

@@ -60,10 +60,10 @@ IceTCompositor::IceTCompositor(MPI_Comm comm) {
   communicator_ = icetCreateMPICommunicator(comm);
   context_ = icetCreateContext(communicator_);
   icetDiagnostics(ICET_DIAG_ERRORS | ICET_DIAG_ALL_NODES);
-  // One tile (the whole image) shown on rank 0: IceT picks its single-image strategy (radix-k,
-  // binary swap or tree) for the rank count.
+  // One tile (the whole image) shown on rank 0; radix-k (rounds of k-way exchanges, any rank
+  // count, ordered) composites it.
   icetStrategy(ICET_STRATEGY_SEQUENTIAL);
-  icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC);
+  icetSingleImageStrategy(ICET_SINGLE_IMAGE_STRATEGY_RADIXK);
   checkIceT("creating the context");
 }
 
@@ -97,6 +97,8 @@ CompositeResult IceTCompositor::composite(const CompositeRequest& r) {
   IceTDouble seconds = 0;
   icetGetDoublev(ICET_COMPOSITE_TIME, &seconds);
   out.compositeMs = 1e3 * seconds;
+  icetGetDoublev(ICET_TOTAL_DRAW_TIME, &seconds);
+  out.icetMs = 1e3 * seconds;
   IceTInt bytes = 0;
   icetGetIntegerv(ICET_BYTES_SENT, &bytes);
   out.bytesSent = uint64_t(bytes);

@@ -31,7 +31,8 @@ struct CompositeRequest {
 
 struct CompositeResult {
   Image image;             // rank 0
-  double compositeMs = 0;  // IceT's compositing time on this rank
+  double icetMs = 0;       // all of icetCompositeImage on this rank (ICET_TOTAL_DRAW_TIME)
+  double compositeMs = 0;  // its exchanges and blending (ICET_COMPOSITE_TIME)
   uint64_t bytesSent = 0;  // by this rank
   std::string strategy;
 };

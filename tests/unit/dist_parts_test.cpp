@@ -133,8 +133,9 @@ void checkAllSplits(std::shared_ptr<const Volume> v, TransferFunction tf, CpuPat
             label + ", " + camName + ", " + m.name + ", " + std::to_string(n) + " parts";
         const Rendered parts = renderInParts(*v, f, n);
         expectSameImage(whole, parts, what);
-        // Each sample belongs to exactly one part (isosurfaces also look one step behind).
-        if (m.mode != RenderMode::Iso) {
+        // Each sample belongs to exactly one part (isosurfaces also look one step behind;
+        // skipping depends on each part's own octree, and MIP's parts skip nothing).
+        if (m.mode != RenderMode::Iso && ess == EssMode::None) {
           EXPECT_EQ(parts.samples, whole.samples) << what;
         }
       }

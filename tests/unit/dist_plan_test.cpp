@@ -66,7 +66,7 @@ TEST(DistPlan, RaysMeetTheBricksInVisibilityOrder) {
       const std::vector<int> order =
           dist::visibilityOrder(d, core::make3(float(eye[0]), float(eye[1]), float(eye[2])),
                                 core::make3(float(fwd[0]), float(fwd[1]), float(fwd[2])), ortho);
-      std::vector<int> rankOf(size_t(parts));
+      std::vector<int> rankOf(static_cast<size_t>(parts));
       for (int i = 0; i < parts; ++i)
         rankOf[size_t(order[size_t(i)])] = i;
       // A ray from the eye (perspective: any direction; orthographic: along fwd).
