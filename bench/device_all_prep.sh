@@ -24,3 +24,11 @@ cp -r "$data" "$R/data" && chmod -R u+w "$R/data"
 tar -C "$R/pack" -cf - bin lib | xz -T"$(nproc)" -6 >"$R/pack.tar.xz"
 rm -rf "$R/pack"
 du -sh "$R"
+# The device tool carries at most 64 MiB. FFmpeg's codec libraries (the CLI's MP4 writer) and
+# OpenMPI took the pack to 67 MB on 2026-12-17: build the GPU machine's CLI without them (or
+# leave the CLI out, as that day's run did) when this trips.
+size_kib=$(du -sk "$R" | cut -f1)
+if [ "$size_kib" -gt 62000 ]; then
+  echo "device_all_prep: $R is ${size_kib} KiB, over the device tool's 64 MiB carry" >&2
+  exit 1
+fi

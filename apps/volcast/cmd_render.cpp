@@ -99,8 +99,16 @@ int runRender(const RenderArgs& a) {
                   "--timeline, --gpu-memory-budget, --mmap, series: not available under mpirun");
     }
     const RenderFlags& f = a.look;
-    return renderDistributed({a.source, a.output, a.bits, a.stats, tf, o, f.iso,
-                              {view.azimuth, view.elevation, view.distance}, f.ortho, f.fov,
+    return renderDistributed({a.source,
+                              a.output,
+                              a.bits,
+                              a.stats,
+                              tf,
+                              o,
+                              f.iso,
+                              {view.azimuth, view.elevation, view.distance},
+                              f.ortho,
+                              f.fov,
                               backendFrom(f)});
   }
   std::unique_ptr<Renderer> renderer = rendererFrom(a.look);
