@@ -31,7 +31,7 @@ struct AnimateArgs {
   RenderFlags look;
   AnimationFlags timeline;
   std::string output;
-  int crf = 18, bits = 8;
+  int crf = 16, bits = 8;
 };
 
 // For each frame, the next frame's step that differs from its own (-1: none): what to prefetch.
@@ -145,7 +145,7 @@ void addAnimateCommand(CLI::App& app, CommandAction& action) {
   addAnimationFlags(*cmd, args->timeline);
   addRenderFlags(*cmd, args->look);
   cmd->add_option("--crf", args->crf,
-                  "MP4: H.264 quality, 0 (lossless) to 51 (18: visually lossless)")
+                  "MP4: H.264 quality, 0 (lossless) to 51 (16: frames within 40 dB of render's)")
       ->check(CLI::Range(0, 51))
       ->capture_default_str();
   cmd->add_option("--bits", args->bits, "PNG sequence: bit depth 8 (sRGB) or 16 (linear)")

@@ -11,6 +11,7 @@
 #include "volcast/error.h"
 #include "volcast/io.h"
 #include "volcast/progress.h"
+#include "volcast/video.h"
 #include "volume_source.h"
 
 namespace volcast::cli {
@@ -46,6 +47,12 @@ int printFormats() {
   }
   std::printf("image outputs: .png (8-bit sRGB, 16-bit linear), .exr %s\n",
               exrAvailable() ? "(float/half, OpenEXR)" : "(OFF: built without OpenEXR)");
+  const VideoSupport video = videoSupport();
+  std::printf(
+      "movies (animate): PNG sequences, .mp4 %s\n",
+      video.available
+          ? ("(" + video.codec + " via " + video.encoder + ", " + video.library + ")").c_str()
+          : "(OFF: built without FFmpeg)");
   return 0;
 }
 

@@ -38,7 +38,7 @@ class Mp4Output final : public MovieOutput {
   void write(const Image& frame, int64_t) override { writer_.write(frame); }
   void finish() override { writer_.finish(); }
   std::string describe() const override {
-    return "MP4, " + videoSupport().codec + " (" + writer_.encoder() + ")";
+    return "MP4, " + writer_.codec() + " (" + writer_.encoder() + ")";
   }
 
  private:

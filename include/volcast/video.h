@@ -21,7 +21,9 @@ VideoSupport videoSupport();
 
 struct VideoOptions {
   double fps = 24;  // frames per second, 1/1000 to 1000 (stored as a rational: 29.97 = 30000/1001)
-  int crf = 18;     // H.264 constant rate factor, 0 (lossless) to 51; 18 looks lossless to most
+  int crf = 16;  // H.264 constant rate factor, 0 (lossless) to 51: 16 keeps frames >= 40 dB
+  // libavcodec's encoder by name; empty: H.264 when the library has it, else MPEG-4 Part 2.
+  std::string encoder;
 };
 
 // Writes frames to an MP4 file atomically (volcast/output_file.h: a temporary file beside the
@@ -37,7 +39,8 @@ class VideoWriter {
 
   void write(const Image& frame);  // the size given to the constructor
   void finish();                   // flushes the encoder, writes the trailer, renames the file
-  const std::string& encoder() const noexcept;
+  const std::string& encoder() const noexcept;  // "libx264", "mpeg4", ...
+  const std::string& codec() const noexcept;    // "H.264", "MPEG-4 Part 2"
   int64_t frames() const noexcept;
 
   struct Impl;

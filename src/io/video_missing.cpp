@@ -27,6 +27,10 @@ const std::string& VideoWriter::encoder() const noexcept {
   return none;
 }
 
+const std::string& VideoWriter::codec() const noexcept {
+  return encoder();
+}
+
 int64_t VideoWriter::frames() const noexcept {
   return 0;
 }

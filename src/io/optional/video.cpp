@@ -36,8 +36,10 @@ std::string avError(int code) {
   return buf;
 }
 
-// The encoder to use: H.264 in software when there is one, else MPEG-4 Part 2 (always built in).
-const AVCodec* chooseEncoder() {
+// The encoder to use: H.264 in software when there is one, else MPEG-4 Part 2 (always built in);
+// or the one asked for by name.
+const AVCodec* chooseEncoder(const std::string& asked = "") {
+  if (!asked.empty()) return avcodec_find_encoder_by_name(asked.c_str());
   for (const char* name : {"libx264", "libopenh264"})
     if (const AVCodec* c = avcodec_find_encoder_by_name(name)) return c;
   return avcodec_find_encoder(AV_CODEC_ID_MPEG4);
@@ -51,7 +53,7 @@ VideoSupport videoSupport() {
   s.available = c != nullptr;
   if (c) {
     s.encoder = c->name;
-    s.codec = c->id == AV_CODEC_ID_H264 ? "H.264" : "MPEG-4 Part 2";
+    s.codec = c->id == AV_CODEC_ID_H264 ? "H.264" : "MPEG-4 Part 2";  // the fallback
   }
   s.library = "libavcodec " AV_STRINGIFY(LIBAVCODEC_VERSION);
   return s;
@@ -76,7 +78,7 @@ struct VideoWriter::Impl {
   void encode(AVFrame* f);  // null flushes
 
   AtomicOutput out;
-  std::string path, encoder;
+  std::string path, encoder, codecName;
   AVFormatContext* format = nullptr;
   AVCodecContext* codec = nullptr;
   AVStream* stream = nullptr;
@@ -115,6 +117,7 @@ void VideoWriter::Impl::openCodec(const AVCodec* c, int width, int height, const
   av_dict_free(&opts);
   if (rc < 0) fail(std::string("opening the ") + c->name + " encoder", rc);
   encoder = c->name;
+  codecName = c->id == AV_CODEC_ID_H264 ? "H.264" : c->long_name ? c->long_name : c->name;
   stream = avformat_new_stream(format, nullptr);
   if (!stream) throw std::bad_alloc();
   stream->time_base = codec->time_base;
@@ -155,8 +158,12 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
   // The temporary file's name has no .mp4: the muxer is named.
   int rc = avformat_alloc_output_context2(&m.format, nullptr, "mp4", temp.c_str());
   if (rc < 0 || !m.format) m.fail("the MP4 muxer", rc);
-  const AVCodec* c = chooseEncoder();
-  if (!c) throw Error(ErrorKind::Runtime, path + ": no H.264 or MPEG-4 encoder in libavcodec");
+  const AVCodec* c = chooseEncoder(options.encoder);
+  if (!c) {
+    throw Error(ErrorKind::Runtime,
+                path + ": libavcodec has no encoder '" +
+                    (options.encoder.empty() ? "libx264 or mpeg4" : options.encoder) + "'");
+  }
   m.openCodec(c, width, height, options);
   rc = avio_open(&m.format->pb, temp.c_str(), AVIO_FLAG_WRITE);
   if (rc < 0) m.fail("opening the temporary file", rc);
@@ -219,6 +226,10 @@ void VideoWriter::finish() {
 
 const std::string& VideoWriter::encoder() const noexcept {
   return impl_->encoder;
+}
+
+const std::string& VideoWriter::codec() const noexcept {
+  return impl_->codecName;
 }
 
 int64_t VideoWriter::frames() const noexcept {
