@@ -21,7 +21,7 @@ VideoSupport videoSupport();
 
 struct VideoOptions {
   double fps = 24;  // frames per second, 1/1000 to 1000 (stored as a rational: 29.97 = 30000/1001)
-  int crf = 16;  // H.264 constant rate factor, 0 (lossless) to 51: 16 keeps frames >= 40 dB
+  int crf = 16;     // H.264 constant rate factor, 0 (lossless) to 51: 16 keeps frames >= 40 dB
   // libavcodec's encoder by name; empty: H.264 when the library has it, else MPEG-4 Part 2.
   std::string encoder;
 };
