@@ -17,6 +17,7 @@ STEPS=${STEPS:-tests parity render bench ooc latency cpu ncu}
 OUT=${OUT:-/tmp/out}
 RES=/tmp/res
 R=$PWD/.devtree/run
+D=/tmp/vc/data # the datasets, unpacked from the pack
 B=/tmp/vc/bin
 mkdir -p "$OUT" "$RES" /tmp/vc
 t0=$(date +%s)
@@ -50,7 +51,7 @@ step_tests() { # 1. the whole GPU suite, and the sanitizers on subsets that run 
 }
 
 step_parity() { # 1b. CPU against CUDA through the CLI on every dataset in every mode
-  timeout 150 bash bench/parity/parity_all.sh $B "$R/data" "$RES/parity" >"$RES/parity.log" 2>&1
+  timeout 150 bash bench/parity/parity_all.sh $B "$D" "$RES/parity" >"$RES/parity.log" 2>&1
   tail -1 "$RES/parity.log" | tee -a "$RES/summary.log"
 }
 
@@ -68,11 +69,11 @@ step_bench() { # 3. `volcast bench`: the seed's experiments on real datasets and
     gunzip -c "$2" >"/tmp/data/$1.nii"
     echo "$1 /tmp/data/$1.nii $3 $4 $5 u8 352 $6 $7 $8 $9" >>/tmp/data/manifest.txt
   }
-  local s=$R/data/VolumeRenderingData/OpenSciVis
+  local s=$D/VolumeRenderingData/OpenSciVis
   add bonsai $s/bonsai.nii.gz 256 256 256 1 1 1 ct-soft-bone
   add engine $s/engine.nii.gz 256 256 128 1 1 1 ct-bone
-  add AVM $R/data/VolumeRenderingData/Prism/AVM.nii.gz 337 319 154 0.5469 0.5469 1.0 ct-bone
-  add carp $R/data/MRIcroGL10_OLD/carp.nii.gz 256 512 256 1 1 1 ct-soft-bone
+  add AVM $D/VolumeRenderingData/Prism/AVM.nii.gz 337 319 154 0.5469 0.5469 1.0 ct-bone
+  add carp $D/MRIcroGL10_OLD/carp.nii.gz 256 512 256 1 1 1 ct-soft-bone
   add heptane $s/heptane.nii.gz 302 302 302 1 1 1 cool-warm
   capped 60 "$RES/stream/stdout.log" $B/volcast bench --out "$RES/stream" --datasets /tmp/data/manifest.txt \
     --time-limit 40 --frames 8 --warmup 1 --cpu-frames 2
@@ -130,7 +131,7 @@ declare -A CAP=([tests]=100 [parity]=150 [render]=90 [bench]=70 [ooc]=50 [latenc
 tar -C /tmp/vc -xJf "$R/pack.tar.xz" || { log "unpack failed"; pack; exit 1; }
 export LD_LIBRARY_PATH=/tmp/vc/lib:/usr/local/cuda/lib64
 export PATH=/usr/local/cuda/bin:$PATH
-export VOLCAST_DATA_DIR=$R/data
+export VOLCAST_DATA_DIR=$D
 {
   date -u +%FT%TZ
   nvidia-smi --query-gpu=name,driver_version,memory.total,memory.free,clocks.max.sm --format=csv
@@ -143,6 +144,10 @@ export VOLCAST_DATA_DIR=$R/data
 cat "$RES/env.log" >>"$RES/summary.log"
 pack
 for s in $STEPS; do
+  if [ ! -x $B/volcast ] && [[ " parity bench latency " == *" $s "* ]]; then
+    log "$s: skipped (the pack has no CLI: see bench/device_all_prep.sh)"
+    continue
+  fi
   if [ $(($(elapsed) + ${CAP[$s]})) -gt "$BUDGET" ]; then
     log "$s: skipped (cap ${CAP[$s]}s, $((BUDGET - $(elapsed)))s left of ${BUDGET}s)"
     continue

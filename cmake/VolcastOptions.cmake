@@ -14,3 +14,6 @@ option(VOLCAST_INSTALL "Build libvolcast.so with install rules and the exported 
 set(VOLCAST_MPI "AUTO" CACHE STRING
     "Data-parallel rendering over MPI with IceT compositing: AUTO (when MPI and IceT are found), ON, OFF")
 set_property(CACHE VOLCAST_MPI PROPERTY STRINGS AUTO ON OFF)
+set(VOLCAST_VIDEO "AUTO" CACHE STRING
+    "MP4 movies through FFmpeg's libraries: AUTO (when found), OFF (animate writes PNG sequences only)")
+set_property(CACHE VOLCAST_VIDEO PROPERTY STRINGS AUTO OFF)

@@ -85,12 +85,14 @@ endif()
 
 # Movies (volcast animate): MP4 through FFmpeg's libraries (libavcodec-dev, libavformat-dev,
 # libswscale-dev, libavutil-dev). GLOBAL: the tests decode the movies with the same libraries.
-if(PkgConfig_FOUND)
+if(PkgConfig_FOUND AND NOT VOLCAST_VIDEO STREQUAL "OFF")
   pkg_check_modules(VOLCAST_FFMPEG QUIET IMPORTED_TARGET GLOBAL libavcodec libavformat libswscale
                     libavutil)
 endif()
 if(VOLCAST_FFMPEG_FOUND)
   _volcast_io_use(video.cpp VOLCAST_WITH_VIDEO "MP4 movies (FFmpeg)" PkgConfig::VOLCAST_FFMPEG)
+elseif(VOLCAST_VIDEO STREQUAL "OFF")
+  list(APPEND VOLCAST_IO_FORMATS_OFF "MP4 movies (VOLCAST_VIDEO=OFF): animate writes PNG sequences only")
 else()
   list(APPEND VOLCAST_IO_FORMATS_OFF
        "MP4 movies: animate writes PNG sequences only (install libavcodec-dev libavformat-dev libswscale-dev libavutil-dev)")

@@ -92,13 +92,6 @@ TEST(MpiRender, RandomVolumeReadInRangesEveryModeAndRankCount) {
   const RandomFiles& f = randomFiles();
   for (const auto& mode : kModes) {
     for (const auto& cam : kCameras) {
-      // Known open bug (issue 15, found merging the frame conductor on 2026-12-17): unshaded DVR
-      // with the camera inside differs from the single-process image in every pixel (max 0.065),
-      // the same for every rank count, while the mpi branch alone matched. Left out until fixed.
-      if (std::string(mode[0]) == "dvr-unshaded" && std::string(cam[0]) == "inside") {
-        std::printf("[ known    ] random-dvr-unshaded-inside: left out, open bug (issue 15)\n");
-        continue;
-      }
       expectSameAsSingleProcess(f.raw + " " + f.rawFlags, kCommon + " " + mode[1] + " " + cam[1],
                                 std::string("random-") + mode[0] + "-" + cam[0], {1, 2, 3, 4, 8});
     }
