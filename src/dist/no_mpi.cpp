@@ -34,10 +34,7 @@ int MpiSession::localRank() const noexcept {
 int MpiSession::localSize() const noexcept {
   return 1;
 }
-DistributedVolume distributeMapped(const MpiSession&, const std::function<Volume()>&, int) {
-  unavailable();
-}
-DistributedVolume distributeFromRoot(const MpiSession&, const std::function<Volume()>&, int) {
+DistributedVolume distributeVolume(const MpiSession&, const PartReaders&, int) {
   unavailable();
 }
 DistributedRenderer::DistributedRenderer(const MpiSession&, Backend) {
