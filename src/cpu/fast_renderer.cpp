@@ -182,8 +182,10 @@ CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rg
 
 void PackedColours::pack(const core::Vec4* table, int size) {
   words.resize(size_t(size));
+  alpha.resize(size_t(size));
   for (int i = 0; i < size; ++i) {
     const core::Vec4 e = table[i];
+    alpha[size_t(i)] = e.w;
     const float inv = e.w > 0 ? 1.0f / e.w : 0.0f;
     auto code = [&](float premultiplied, float codes) {
       return uint32_t(std::lround(std::clamp(premultiplied * inv, 0.0f, 1.0f) * codes));
@@ -226,6 +228,7 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
   thread_local PackedColours colours;
   colours.pack(ff.table, ff.tableSize);
   in.packedRgb = colours.words.data();
+  in.alpha = colours.alpha.data();
   in.march = f.march;
   in.background = f.background;
   if (ff.ranges && ff.ranges->usesThresholds() && f.march.mode == core::Mode::Dvr) {

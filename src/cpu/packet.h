@@ -44,8 +44,11 @@ struct alignas(64) PacketState {
 // off by at most alpha x 0.5 / 1023 (half a code of the 10-bit channel); the weights of a ray's
 // colours, transmittance x alpha, sum to at most 1, so the image is off by at most 0.5 / 1023
 // per channel (about 1/8 of the 1/255 tolerance). Opacity stays float: it compounds.
+// Beside it, the table's opacities alone, so that an entry and the next are adjacent (one 64-bit
+// gather reads both).
 struct PackedColours {
   std::vector<uint32_t> words;
+  std::vector<float> alpha;
   void pack(const core::Vec4* table, int size);
 };
 
@@ -62,6 +65,7 @@ struct MarchInputs {
   const core::Vec4* table = nullptr;
   int tableSize = 0;
   const uint32_t* packedRgb = nullptr;  // PackedColours::words
+  const float* alpha = nullptr;         // PackedColours::alpha
   // DVR: a value outside [visibleLo, visibleHi] has zero opacity (OpacityRangeTable's thresholds,
   // conservative), so its table lookup can be left out; the full range when unknown.
   float visibleLo = -3.0e38f, visibleHi = 3.0e38f;

@@ -26,6 +26,22 @@ using VI = hn::Vec<DI>;
 using VU = hn::Vec<DU>;
 using MF = hn::Mask<DF>;
 
+// float -> int32 by truncation, for values known to lie well inside the int32 range (clamped
+// sample points, table positions, prefetch points; a NaN or overflow gives INT_MIN, which every
+// caller clamps or ignores). On x86 the one instruction alone: Highway 1.0's ConvertTo adds a
+// four-instruction overflow fix-up, and the march converts seven vectors a step.
+HWY_INLINE VI truncInRange(VF v) {
+#if HWY_TARGET <= HWY_AVX3
+  return VI{_mm512_cvttps_epi32(v.raw)};
+#elif HWY_TARGET == HWY_AVX2
+  return VI{_mm256_cvttps_epi32(v.raw)};
+#elif HWY_TARGET == HWY_SSE4 || HWY_TARGET == HWY_SSSE3
+  return VI{_mm_cvttps_epi32(v.raw)};
+#else
+  return hn::ConvertTo(DI(), v);
+#endif
+}
+
 HWY_INLINE VU gatherWord(const uint8_t* base, VI offset) {
   return hn::GatherOffset(DU(), reinterpret_cast<const uint32_t*>(base), offset);
 }
@@ -34,6 +50,26 @@ HWY_INLINE VF toFloat(VU v, VF scale) {
 }
 HWY_INLINE VF toFloat(VI v, VF scale) {
   return hn::Mul(hn::ConvertTo(DF(), v), scale);
+}
+
+// Entries i and i + 1 of a 32-bit table for every lane, from the lanes' byte offsets 4 i: one
+// 64-bit gather of the pair per lane, split into the two entries. Gathers cost per element on
+// the AMD cores measured (bench/cpu/NOTES.md, 14: four 64-bit elements 2.0 ns, eight 32-bit 3.5
+// ns), so a pair costs about what one 32-bit gather of the same lanes does.
+HWY_INLINE void gatherPair(const uint32_t* table, VI byteOffset, VU& first, VU& second) {
+#if HWY_TARGET == HWY_SCALAR
+  first = hn::GatherOffset(DU(), table, byteOffset);
+  second = hn::GatherOffset(DU(), table, hn::Add(byteOffset, hn::Set(DI(), 4)));
+#else
+  const hn::Half<DI> dh;
+  const hn::Rebind<int64_t, decltype(dh)> d64;
+  const hn::RebindToUnsigned<decltype(d64)> du64;
+  const uint64_t* base = reinterpret_cast<const uint64_t*>(table);
+  const auto lo = hn::GatherOffset(du64, base, hn::PromoteTo(d64, hn::LowerHalf(dh, byteOffset)));
+  const auto hi = hn::GatherOffset(du64, base, hn::PromoteTo(d64, hn::UpperHalf(dh, byteOffset)));
+  first = hn::ConcatEven(DU(), hn::BitCast(DU(), hi), hn::BitCast(DU(), lo));
+  second = hn::ConcatOdd(DU(), hn::BitCast(DU(), hi), hn::BitCast(DU(), lo));
+#endif
 }
 
 // Byte i (u8), half i (16-bit) or the word (f32) of gathered words, as float * scale.

@@ -65,12 +65,26 @@ HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt) {
   return l;
 }
 
+// The lanes' sample points at lattice index k: t = tBase + k dt, p = o + d t (the reference's).
+HWY_INLINE VF timeAt(const Lanes& l, int k) {
+  return hn::Add(l.tBase, hn::Mul(hn::Set(DF(), float(k)), l.dt));
+}
+HWY_INLINE Cell cellAtTime(const MarchInputs& in, const Lanes& l, VF t) {
+  return cellAt(in, hn::Add(l.o.x, hn::Mul(l.d.x, t)), hn::Add(l.o.y, hn::Mul(l.d.y, t)),
+                hn::Add(l.o.z, hn::Mul(l.d.z, t)));
+}
+
 // The class at a node of one skip level (SkipGrid::cls), by 32-bit gathers of its byte.
-HWY_INLINE VI classAt(const MarchInputs& in, int level, VI x, VI y, VI z) {
+HWY_INLINE VI nodeIndex(const MarchInputs& in, int level, VI x, VI y, VI z) {
   const DI di;
   const core::Int3 d = in.skipDims[level];
-  const VI idx = hn::Add(hn::Mul(hn::Add(hn::Mul(z, hn::Set(di, d.y)), y), hn::Set(di, d.x)), x);
-  return hn::BitCast(di, hn::And(gatherWord(in.skip[level], idx), hn::Set(DU(), 0xFFu)));
+  return hn::Add(hn::Mul(hn::Add(hn::Mul(z, hn::Set(di, d.y)), y), hn::Set(di, d.x)), x);
+}
+HWY_INLINE VI classOfNode(const MarchInputs& in, int level, VI idx) {
+  return hn::BitCast(DI(), hn::And(gatherWord(in.skip[level], idx), hn::Set(DU(), 0xFFu)));
+}
+HWY_INLINE VI classAt(const MarchInputs& in, int level, VI x, VI y, VI z) {
+  return classOfNode(in, level, nodeIndex(in, level, x, y, z));
 }
 
 // The leaf (level-0 node) of each lane's sample: its clamped cell >> log2 B, clamped to the grid.
@@ -145,9 +159,9 @@ constexpr float kPrefetchSteps = 6;
 HWY_INLINE void prefetchAhead(const MarchInputs& in, const Lanes& l, VF t, VF ahead) {
   const DI di;
   const VF ta = hn::Add(t, ahead);
-  const VI x = hn::ConvertTo(di, hn::Add(l.o.x, hn::Mul(l.d.x, ta)));
-  const VI y = hn::ConvertTo(di, hn::Add(l.o.y, hn::Mul(l.d.y, ta)));
-  const VI z = hn::ConvertTo(di, hn::Add(l.o.z, hn::Mul(l.d.z, ta)));
+  const VI x = truncInRange(hn::Add(l.o.x, hn::Mul(l.d.x, ta)));
+  const VI y = truncInRange(hn::Add(l.o.y, hn::Mul(l.d.y, ta)));
+  const VI z = truncInRange(hn::Add(l.o.z, hn::Mul(l.d.z, ta)));
   const VI off =
       hn::Add(hn::Add(hn::Mul(z, hn::Set(di, in.zBytes)), hn::Mul(y, hn::Set(di, in.yBytes))),
               hn::Add(hn::Mul(x, hn::Set(di, in.xBytes)), hn::Set(di, in.bias)));
@@ -182,6 +196,26 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   const VF visibleLo = hn::Set(df, in.visibleLo), visibleHi = hn::Set(df, in.visibleHi);
   out.steps = 0;
   bool checkSkip = true;  // DVR: only while the last samples composited nothing
+  VI checkedLeaf = hn::Set(di, -1), checkedClass = hn::Zero(di);  // the last leaf classes read
+  // Software pipelining (DVR): the cell of sample k + 1 is read before sample k is classified, so
+  // its gathers overlap the TF lookups and compositing of k (one step's chain of dependent
+  // gathers is longer than the core's out-of-order window reaches; measured in NOTES.md, 13).
+  // A sample's cell depends on k alone, so a read-ahead cell is valid whenever k comes next, in
+  // any segment. MIP and iso classify nothing per sample and measured slower with it.
+  constexpr bool kQuads = kKind == kDvrShaded;
+  int kReady = INT_MIN;
+  Cell cReady{};
+  CellRows rReady{};
+  auto readCellNow = [&](const Cell& at) {
+    CellRows rows;
+    readCell<L, kQuads>(in, at, rows);
+    return rows;
+  };
+  auto readAhead = [&](int kNow) {
+    cReady = cellAtTime(in, l, timeAt(l, kNow + 1));
+    readCell<L, kQuads>(in, cReady, rReady);
+    kReady = kNow + 1;
+  };
 
   for (int s = 0; s < count && !hn::AllTrue(df, done); ++s) {
     const VF t0 = hn::Max(hn::Set(df, segs[s].t0), l.t0),
@@ -202,13 +236,20 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
         k = laneMin(kb, pending);
         continue;
       }
-      const VF t = hn::Add(l.tBase, hn::Mul(hn::Set(df, float(k)), l.dt));
-      const Cell c = cellAt(in, hn::Add(l.o.x, hn::Mul(l.d.x, t)),
-                            hn::Add(l.o.y, hn::Mul(l.d.y, t)), hn::Add(l.o.z, hn::Mul(l.d.z, t)));
+      const VF t = timeAt(l, k);
+      const bool ready = kReady == k;
+      const Cell c = ready ? cReady : cellAtTime(in, l, t);
       if (skipping && checkSkip) {
         VI leaf[3];
         leafOf(in, c, leaf);
-        const VI cls = classAt(in, 0, leaf[0], leaf[1], leaf[2]);
+        // A ray stays in a leaf for several steps: the classes of the last check are reused
+        // while every active lane is still in the leaf it was in then.
+        const VI idx = nodeIndex(in, 0, leaf[0], leaf[1], leaf[2]);
+        if (!hn::AllTrue(di, hn::Or(hn::Eq(idx, checkedLeaf), hn::Not(toI(act))))) {
+          checkedLeaf = idx;
+          checkedClass = classOfNode(in, 0, idx);
+        }
+        const VI cls = checkedClass;
         auto can = hn::Ne(cls, hn::Zero(di));
         if (kKind == kIso) {  // a lane whose previous sample is on the other side must look
           const auto below = hn::Eq(cls, hn::Set(di, SkipGrid::kSkipBelow));
@@ -240,15 +281,15 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
       if (kKind == kMip) sampled = hn::Or(sampled, act);
       ++out.steps;
       if (kKind == kDvrFlat || kKind == kDvrShaded) {
-        CellRows r;
-        readCell<L, kKind == kDvrShaded>(in, c, r);
+        const CellRows r = ready ? rReady : readCellNow(c);
+        readAhead(k);
         // Values the range table proves invisible need no lookup (their opacity is 0).
         const MF maybe =
             hn::And(act, hn::And(hn::Ge(r.value, visibleLo), hn::Le(r.value, visibleHi)));
         checkSkip = true;
         if (!hn::AllFalse(df, maybe)) {
           const TableAt at = tableAt(in, r.value);
-          const EntryPair alphas = tableEntries(in, at, 3);
+          const EntryPair alphas = alphaEntries(in, at);
           const VF alpha = lerp(alphas.a, alphas.b, at.f);
           const MF paint = hn::And(act, hn::Gt(alpha, zero));
           checkSkip = hn::AllFalse(df, paint);
@@ -267,12 +308,10 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           }
         }
       } else if (kKind == kMip) {
-        CellRows r;
-        readCell<L, false>(in, c, r);
+        const CellRows r = readCellNow(c);
         maxV = hn::IfThenElse(act, hn::Max(maxV, r.value), maxV);
       } else {
-        CellRows r;
-        readCell<L, false>(in, c, r);
+        const CellRows r = readCellNow(c);
         const VF v = r.value;
         const auto consecutive = toF(hn::Eq(prevK, hn::Sub(kv, hn::Set(di, 1))));
         const MF flips = hn::Xor(hn::Lt(prevV, iso), hn::Lt(v, iso));

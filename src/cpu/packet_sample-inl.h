@@ -56,9 +56,9 @@ HWY_INLINE Cell cellAt(const MarchInputs& in, VF px, VF py, VF pz) {
   c.wy = hn::Sub(py, c.fy);
   c.wz = hn::Sub(pz, c.fz);
   const VI lo = hn::Set(di, -1);
-  c.ix = hn::Min(hn::Max(hn::ConvertTo(di, c.fx), lo), hn::Set(di, in.dims.x - 1));
-  c.iy = hn::Min(hn::Max(hn::ConvertTo(di, c.fy), lo), hn::Set(di, in.dims.y - 1));
-  c.iz = hn::Min(hn::Max(hn::ConvertTo(di, c.fz), lo), hn::Set(di, in.dims.z - 1));
+  c.ix = hn::Min(hn::Max(truncInRange(c.fx), lo), hn::Set(di, in.dims.x - 1));
+  c.iy = hn::Min(hn::Max(truncInRange(c.fy), lo), hn::Set(di, in.dims.y - 1));
+  c.iz = hn::Min(hn::Max(truncInRange(c.fz), lo), hn::Set(di, in.dims.z - 1));
   const VI zy =
       hn::Add(hn::Mul(c.iz, hn::Set(di, in.zBytes)), hn::Mul(c.iy, hn::Set(di, in.yBytes)));
   c.off = hn::Add(hn::Add(zy, hn::Mul(c.ix, hn::Set(di, in.xBytes))), hn::Set(di, in.bias));
@@ -176,7 +176,7 @@ HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) 
 
 // core::normalizeScalar then core::lookupTable's index and fraction.
 struct TableAt {
-  VI i4;  // 4 * entry index (floats into the Vec4 table)
+  VI i4;  // 4 * entry index (floats into the Vec4 table; bytes into the 32-bit tables)
   VF f;
 };
 HWY_INLINE TableAt tableAt(const MarchInputs& in, VF v) {
@@ -188,7 +188,7 @@ HWY_INLINE TableAt tableAt(const MarchInputs& in, VF v) {
       hn::Max(hn::Mul(hn::Sub(v, hn::Set(df, m.windowLo)), hn::Set(df, m.windowInvWidth)), zero),
       one);
   const VF x = hn::Mul(hn::Min(hn::Max(s, zero), one), hn::Set(df, float(in.tableSize - 1)));
-  const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, in.tableSize - 2));
+  const VI i = hn::Min(truncInRange(x), hn::Set(di, in.tableSize - 2));
   return TableAt{hn::ShiftLeft<2>(i), hn::Sub(x, hn::ConvertTo(df, i))};
 }
 // One channel of the two table entries around the lookup.
@@ -202,6 +202,13 @@ HWY_INLINE EntryPair tableEntries(const MarchInputs& in, const TableAt& at, int 
                    hn::GatherIndex(df, t, hn::Add(at.i4, hn::Set(DI(), 4)))};
 }
 
+// The opacities of the two entries (MarchInputs::alpha, one 64-bit gather of the pair per lane).
+HWY_INLINE EntryPair alphaEntries(const MarchInputs& in, const TableAt& at) {
+  VU a, b;
+  gatherPair(reinterpret_cast<const uint32_t*>(in.alpha), at.i4, a, b);
+  return EntryPair{hn::BitCast(DF(), a), hn::BitCast(DF(), b)};
+}
+
 HWY_INLINE VF lerpEntries(const EntryPair& e, VF f) {
   return lerp(e.a, e.b, f);
 }
@@ -211,9 +218,8 @@ HWY_INLINE VF lerpEntries(const EntryPair& e, VF f) {
 HWY_INLINE V3 tableColour(const MarchInputs& in, const TableAt& at, const EntryPair& alpha) {
   const DF df;
   const DI di;
-  const VI i = hn::ShiftRight<2>(at.i4);
-  const VU wa = hn::GatherIndex(DU(), in.packedRgb, i);
-  const VU wb = hn::GatherIndex(DU(), in.packedRgb, hn::Add(i, hn::Set(di, 1)));
+  VU wa, wb;
+  gatherPair(in.packedRgb, at.i4, wa, wb);  // i4 = 4 i: the byte offset of entry i
   const VU m11 = hn::Set(DU(), 0x7FFu);
   const VF a = hn::Mul(alpha.a, hn::Set(df, 1.0f / 2047.0f));
   const VF b = hn::Mul(alpha.b, hn::Set(df, 1.0f / 2047.0f));
