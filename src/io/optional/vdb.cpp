@@ -6,6 +6,8 @@
 #include <openvdb/tools/Dense.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <iostream>
 #include <istream>
 #include <mutex>
@@ -145,6 +147,19 @@ Volume readVdb(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx) 
   }
   const openvdb::CoordBBox bbox = base->evalActiveVoxelBoundingBox();
   if (bbox.empty()) throwBadInput(path, "grid " + base->getName(), "active voxels", "none");
+  // OpenVDB's own box arithmetic (dim(), and the midpoint of CoordBBox's TBB split when it
+  // densifies) overflows int for coordinates near 2^31: found by fuzz_vdb (2026-12-17).
+  constexpr int kCoordLimit = 1 << 30;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(int64_t(bbox.min()[a])) >= kCoordLimit ||
+        std::abs(int64_t(bbox.max()[a])) >= kCoordLimit) {
+      auto text = [](const openvdb::Coord& c) {
+        return std::to_string(c.x()) + "," + std::to_string(c.y()) + "," + std::to_string(c.z());
+      };
+      throwBadInput(path, "active bounding box", "coordinates within +-2^30",
+                    text(bbox.min()) + " .. " + text(bbox.max()));
+    }
+  }
   const openvdb::Coord dim = bbox.dim();
   const long double dense = (long double)dim.x() * dim.y() * dim.z();
   const long double active = (long double)base->activeVoxelCount();
