@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "volcast/error.h"
+#include "volcast/voxel_visit.h"
 
 namespace volcast::accel {
 
@@ -138,20 +139,9 @@ MinMaxOctree MinMaxOctree::build(const Volume& volume, int leafSize, int threads
   t.nodes_.resize(total);
   const int n = threads > 0 ? threads : omp_get_num_procs();
   NodeRange* leaves = t.nodes_.data();
-  switch (volume.type()) {
-    case VoxelType::U8:
-      buildLeaves<uint8_t>(volume, t.dims_, leafSize, t.levelDims_[0], leaves, n);
-      break;
-    case VoxelType::U16:
-      buildLeaves<uint16_t>(volume, t.dims_, leafSize, t.levelDims_[0], leaves, n);
-      break;
-    case VoxelType::I16:
-      buildLeaves<int16_t>(volume, t.dims_, leafSize, t.levelDims_[0], leaves, n);
-      break;
-    case VoxelType::F32:
-      buildLeaves<float>(volume, t.dims_, leafSize, t.levelDims_[0], leaves, n);
-      break;
-  }
+  visitVoxelType(volume.type(), [&](auto tag) {
+    buildLeaves<decltype(tag)>(volume, t.dims_, leafSize, t.levelDims_[0], leaves, n);
+  });
   float magnitude = 0;
   const size_t leafCount = size_t(t.levelDims_[0].x) * t.levelDims_[0].y * t.levelDims_[0].z;
   for (size_t i = 0; i < leafCount; ++i) {

@@ -9,6 +9,7 @@
 #include "core/brick_march.h"
 #include "core/brick_pack.h"
 #include "volcast/error.h"
+#include "volcast/voxel_visit.h"
 
 namespace volcast::cpu {
 
@@ -126,16 +127,7 @@ void HostBrickTarget::launchPass(uint64_t, std::span<const uint32_t> entries) {
     std::fill(states_.begin(), states_.end(), core::RayState{});
     firstPass_ = false;
   }
-  switch (volume_->type()) {
-    case VoxelType::U8:
-      return runPass<uint8_t>(entries);
-    case VoxelType::U16:
-      return runPass<uint16_t>(entries);
-    case VoxelType::I16:
-      return runPass<int16_t>(entries);
-    case VoxelType::F32:
-      return runPass<float>(entries);
-  }
+  return visitVoxelType(volume_->type(), [&](auto tag) { return runPass<decltype(tag)>(entries); });
 }
 
 PassOutcome HostBrickTarget::finishPass(uint64_t) {

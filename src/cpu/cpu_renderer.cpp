@@ -1,4 +1,5 @@
 #include "cpu/cpu_renderer.h"
+#include "volcast/voxel_visit.h"
 
 #include <omp.h>
 
@@ -62,17 +63,9 @@ CpuFrameResult renderFrame(const Volume& volume, const core::FrameParams& frame,
                            const core::WorklistView* worklist, float* rgba, int threads) {
   const int n = threads > 0 ? threads : omp_get_num_procs();
   const core::TableClassifier classify{table, tableSize};
-  switch (volume.type()) {
-    case VoxelType::U8:
-      return renderWith(gridOf<uint8_t>(volume, frame), frame, classify, worklist, rgba, n);
-    case VoxelType::U16:
-      return renderWith(gridOf<uint16_t>(volume, frame), frame, classify, worklist, rgba, n);
-    case VoxelType::I16:
-      return renderWith(gridOf<int16_t>(volume, frame), frame, classify, worklist, rgba, n);
-    case VoxelType::F32:
-      return renderWith(gridOf<float>(volume, frame), frame, classify, worklist, rgba, n);
-  }
-  return {};
+  return visitVoxelType(volume.type(), [&](auto tag) {
+    return renderWith(gridOf<decltype(tag)>(volume, frame), frame, classify, worklist, rgba, n);
+  });
 }
 
 }  // namespace volcast::cpu

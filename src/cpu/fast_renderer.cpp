@@ -15,6 +15,7 @@
 #include <mutex>
 
 #include "volcast/error.h"
+#include "volcast/voxel_visit.h"
 
 namespace volcast::cpu {
 
@@ -240,17 +241,8 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
     }
     in.skipShift = ff.skip->shift;
   }
-  switch (pv.type()) {
-    case VoxelType::U8:
-      return renderTiles<uint8_t>(ff, in, rgba);
-    case VoxelType::U16:
-      return renderTiles<uint16_t>(ff, in, rgba);
-    case VoxelType::I16:
-      return renderTiles<int16_t>(ff, in, rgba);
-    case VoxelType::F32:
-      return renderTiles<float>(ff, in, rgba);
-  }
-  return {};
+  return visitVoxelType(pv.type(),
+                        [&](auto tag) { return renderTiles<decltype(tag)>(ff, in, rgba); });
 }
 
 }  // namespace volcast::cpu

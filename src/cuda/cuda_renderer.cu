@@ -7,6 +7,7 @@
 #include <cstring>
 #include <vector>
 
+#include "core/voxel_format.h"
 #include "cuda/device_buffer.h"
 #include "cuda/device_texture.h"
 #include "cuda/host_clock.h"
@@ -52,30 +53,11 @@ void validateWorklist(const WorklistInput& w, const core::TileGeometry& g) {
 }  // namespace
 
 std::size_t voxelBytes(VoxelKind kind) noexcept {
-  switch (kind) {
-    case VoxelKind::U8:
-      return 1;
-    case VoxelKind::U16:
-    case VoxelKind::I16:
-      return 2;
-    case VoxelKind::F32:
-      return 4;
-  }
-  return 1;
+  return core::voxelFormat(kind).bytes;
 }
 
 const char* toString(VoxelKind kind) noexcept {
-  switch (kind) {
-    case VoxelKind::U8:
-      return "u8";
-    case VoxelKind::U16:
-      return "u16";
-    case VoxelKind::I16:
-      return "i16";
-    case VoxelKind::F32:
-      return "f32";
-  }
-  return "?";
+  return core::voxelFormat(kind).name;
 }
 
 int deviceCount() noexcept {

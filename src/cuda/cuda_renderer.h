@@ -14,7 +14,7 @@
 
 namespace volcast::cuda {
 
-enum class VoxelKind { U8, U16, I16, F32 };
+enum class VoxelKind { U8, U16, I16, F32 };  // the order of core::kVoxelFormats
 std::size_t voxelBytes(VoxelKind kind) noexcept;
 const char* toString(VoxelKind kind) noexcept;
 

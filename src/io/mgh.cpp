@@ -1,7 +1,10 @@
 // FreeSurfer MGH / MGZ (gzip'd MGH): a 284-byte big-endian header (dims, type, spacing, the
 // direction cosines Mdc and the centre c_ras), then the voxels. RAS geometry, converted to LPS.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
+#include <utility>
 
 #include "io/byte_order.h"
 #include "io/readers.h"
@@ -53,24 +56,14 @@ Volume readMgh(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const int32_t frames = beInt(h + 16);
   if (frames < 1) throwBadInput(file, "frames", "at least 1", std::to_string(frames));
   const int32_t type = beInt(h + 20);
-  StoredType stored;
-  switch (type) {
-    case 0:
-      stored = StoredType::U8;
-      break;
-    case 1:
-      stored = StoredType::I32;
-      break;
-    case 3:
-      stored = StoredType::F32;
-      break;
-    case 4:
-      stored = StoredType::I16;
-      break;
-    default:
-      throwBadInput(file, "type", "0 (uchar), 1 (int), 3 (float) or 4 (short)",
-                    std::to_string(type));
+  constexpr std::pair<int32_t, StoredType> kTypes[] = {
+      {0, StoredType::U8}, {1, StoredType::I32}, {3, StoredType::F32}, {4, StoredType::I16}};
+  const auto known = std::find_if(std::begin(kTypes), std::end(kTypes),
+                                  [&](const auto& row) { return row.first == type; });
+  if (known == std::end(kTypes)) {
+    throwBadInput(file, "type", "0 (uchar), 1 (int), 3 (float) or 4 (short)", std::to_string(type));
   }
+  const StoredType stored = known->second;
   const bool goodRas = beShort(h + 28) > 0;
   VolumeSpec spec;
   spec.stored = stored;

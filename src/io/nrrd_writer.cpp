@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
 #include "volcast/output_file.h"
@@ -17,19 +18,10 @@ namespace volcast {
 
 namespace {
 
-const char* nrrdTypeName(VoxelType t) {
-  switch (t) {
-    case VoxelType::U8:
-      return "uint8";
-    case VoxelType::U16:
-      return "uint16";
-    case VoxelType::I16:
-      return "int16";
-    case VoxelType::F32:
-      return "float";
-  }
-  return "uint8";
-}
+constexpr EnumName<VoxelType> kNrrdTypes[] = {{VoxelType::U8, "uint8"},
+                                              {VoxelType::U16, "uint16"},
+                                              {VoxelType::I16, "int16"},
+                                              {VoxelType::F32, "float"}};
 
 std::string num(double v) {
   char buf[64];
@@ -40,7 +32,7 @@ std::string num(double v) {
 std::string headerText(const Volume& v, NrrdEncoding enc, const std::string& dataFile) {
   const Dims d = v.dims();
   std::string h = "NRRD0004\n# written by volcast\n";
-  h += std::string("type: ") + nrrdTypeName(v.type()) + "\n";
+  h += "type: " + std::string(nameOf(kNrrdTypes, v.type(), "uint8")) + "\n";
   h += "dimension: 3\nspace: left-posterior-superior\n";
   h += "sizes: " + std::to_string(d.x) + " " + std::to_string(d.y) + " " + std::to_string(d.z) +
        "\n";

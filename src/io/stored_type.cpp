@@ -1,54 +1,22 @@
 #include "io/stored_type.h"
 
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <type_traits>
 
 namespace volcast::io {
 
 std::size_t storedSize(StoredType t) noexcept {
-  switch (t) {
-    case StoredType::I8:
-    case StoredType::U8:
-      return 1;
-    case StoredType::I16:
-    case StoredType::U16:
-      return 2;
-    case StoredType::I32:
-    case StoredType::U32:
-    case StoredType::F32:
-      return 4;
-    case StoredType::I64:
-    case StoredType::U64:
-    case StoredType::F64:
-      return 8;
-  }
-  return 1;
+  return visitStoredType(t, [](auto v) { return sizeof v; });
 }
 
 std::string_view storedName(StoredType t) noexcept {
-  switch (t) {
-    case StoredType::I8:
-      return "int8";
-    case StoredType::U8:
-      return "uint8";
-    case StoredType::I16:
-      return "int16";
-    case StoredType::U16:
-      return "uint16";
-    case StoredType::I32:
-      return "int32";
-    case StoredType::U32:
-      return "uint32";
-    case StoredType::I64:
-      return "int64";
-    case StoredType::U64:
-      return "uint64";
-    case StoredType::F32:
-      return "float32";
-    case StoredType::F64:
-      return "float64";
-  }
-  return "?";
+  // In the order of StoredType.
+  constexpr std::string_view kNames[] = {"int8",   "uint8", "int16",  "uint16",  "int32",
+                                         "uint32", "int64", "uint64", "float32", "float64"};
+  const auto i = std::size_t(t);
+  return i < std::size(kNames) ? kNames[i] : "?";
 }
 
 bool isFloat(StoredType t) noexcept {
@@ -56,47 +24,35 @@ bool isFloat(StoredType t) noexcept {
 }
 
 StoredType storedFromVoxel(VoxelType t) noexcept {
-  switch (t) {
-    case VoxelType::U8:
-      return StoredType::U8;
-    case VoxelType::U16:
-      return StoredType::U16;
-    case VoxelType::I16:
-      return StoredType::I16;
-    case VoxelType::F32:
-      return StoredType::F32;
-  }
-  return StoredType::U8;
+  // In the order of VoxelType (core::kVoxelFormats).
+  constexpr StoredType kStored[] = {StoredType::U8, StoredType::U16, StoredType::I16,
+                                    StoredType::F32};
+  const auto i = std::size_t(t);
+  return i < std::size(kStored) ? kStored[i] : StoredType::U8;
 }
 
 std::pair<double, double> storedLimits(StoredType t) noexcept {
-  switch (t) {
-    case StoredType::I8:
-      return {-128, 127};
-    case StoredType::U8:
-      return {0, 255};
-    case StoredType::I16:
-      return {-32768, 32767};
-    case StoredType::U16:
-      return {0, 65535};
-    case StoredType::I32:
-      return {-2147483648.0, 2147483647.0};
-    case StoredType::U32:
-      return {0, 4294967295.0};
-    case StoredType::I64:
-      return {-9.2233720368547758e18, 9.2233720368547758e18};
-    case StoredType::U64:
-      return {0, 1.8446744073709552e19};
-    case StoredType::F32:
-    case StoredType::F64:
+  return visitStoredType(t, [](auto v) -> std::pair<double, double> {
+    using T = decltype(v);
+    if constexpr (std::is_floating_point_v<T>) {
       return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  }
-  return {0, 0};
+    } else {
+      return {double(std::numeric_limits<T>::lowest()), double(std::numeric_limits<T>::max())};
+    }
+  });
 }
 
 namespace {
 bool isWhole(double v) {
   return std::isfinite(v) && v == std::floor(v);
+}
+
+// The Volume type whose values are exactly those of the stored type (u8, u16, i16), if any.
+std::optional<VoxelType> voxelTypeStoring(StoredType stored) {
+  for (VoxelType t : {VoxelType::U8, VoxelType::U16, VoxelType::I16}) {
+    if (storedFromVoxel(t) == stored) return t;
+  }
+  return std::nullopt;
 }
 
 std::optional<VoxelType> integerTypeHolding(double lo, double hi) {
@@ -116,18 +72,8 @@ TypeChoice chooseVoxelType(StoredType stored, Scaling s,
   }
   auto [lo, hi] = storedRange.value_or(storedLimits(stored));
   if (s.identity()) {
-    switch (stored) {
-      case StoredType::U8:
-        return {VoxelType::U8, ""};
-      case StoredType::U16:
-        return {VoxelType::U16, ""};
-      case StoredType::I16:
-        return {VoxelType::I16, ""};
-      case StoredType::I8:
-        return {VoxelType::I16, "int8 voxels widened to i16 (exact)"};
-      default:
-        break;
-    }
+    if (stored == StoredType::I8) return {VoxelType::I16, "int8 voxels widened to i16 (exact)"};
+    if (const auto t = voxelTypeStoring(stored)) return {*t, ""};
     if (storedRange) {
       if (const auto t = integerTypeHolding(lo, hi)) {
         return {*t, name + " voxels (range " + std::to_string((long long)lo) + ".." +

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "volcast/io.h"
+#include "volcast/voxel_visit.h"
 
 namespace volcast {
 
@@ -14,24 +15,11 @@ namespace {
 template <class F>
 void forEachValue(const Volume& v, F&& f) {
   const uint64_t n = v.voxelCount();
-  switch (v.type()) {
-    case VoxelType::U8:
-      for (uint64_t i = 0; i < n; ++i)
-        f(double(v.as<uint8_t>()[i]));
-      break;
-    case VoxelType::U16:
-      for (uint64_t i = 0; i < n; ++i)
-        f(double(v.as<uint16_t>()[i]));
-      break;
-    case VoxelType::I16:
-      for (uint64_t i = 0; i < n; ++i)
-        f(double(v.as<int16_t>()[i]));
-      break;
-    case VoxelType::F32:
-      for (uint64_t i = 0; i < n; ++i)
-        f(double(v.as<float>()[i]));
-      break;
-  }
+  visitVoxelType(v.type(), [&](auto tag) {
+    const auto* p = v.as<decltype(tag)>();
+    for (uint64_t i = 0; i < n; ++i)
+      f(double(p[i]));
+  });
 }
 
 // The exact value of a rank among the finite voxels (nearest-rank percentiles), for several ranks

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "volcast/error.h"
+#include "volcast/voxel_visit.h"
 
 namespace volcast::io {
 
@@ -66,29 +67,8 @@ void convertValues(const double* src, std::size_t n, std::byte* dst, int64_t str
 
 template <class Out>
 VoxelWriter::RowFn rowFor(StoredType in) {
-  switch (in) {
-    case StoredType::I8:
-      return convertRow<int8_t, Out>;
-    case StoredType::U8:
-      return convertRow<uint8_t, Out>;
-    case StoredType::I16:
-      return convertRow<int16_t, Out>;
-    case StoredType::U16:
-      return convertRow<uint16_t, Out>;
-    case StoredType::I32:
-      return convertRow<int32_t, Out>;
-    case StoredType::U32:
-      return convertRow<uint32_t, Out>;
-    case StoredType::I64:
-      return convertRow<int64_t, Out>;
-    case StoredType::U64:
-      return convertRow<uint64_t, Out>;
-    case StoredType::F32:
-      return convertRow<float, Out>;
-    case StoredType::F64:
-      return convertRow<double, Out>;
-  }
-  return nullptr;
+  return visitStoredType(in,
+                         [](auto v) -> VoxelWriter::RowFn { return convertRow<decltype(v), Out>; });
 }
 
 }  // namespace
@@ -115,24 +95,10 @@ VoxelWriter::VoxelWriter(Volume& out, Dims fileDims, AxisMap map, StoredType sto
   if (total_ != out.voxelCount()) {
     throw Error(ErrorKind::Runtime, "VoxelWriter: file and volume voxel counts differ");
   }
-  switch (out.type()) {
-    case VoxelType::U8:
-      row_ = rowFor<uint8_t>(stored);
-      values_ = convertValues<uint8_t>;
-      break;
-    case VoxelType::U16:
-      row_ = rowFor<uint16_t>(stored);
-      values_ = convertValues<uint16_t>;
-      break;
-    case VoxelType::I16:
-      row_ = rowFor<int16_t>(stored);
-      values_ = convertValues<int16_t>;
-      break;
-    case VoxelType::F32:
-      row_ = rowFor<float>(stored);
-      values_ = convertValues<float>;
-      break;
-  }
+  visitVoxelType(out.type(), [&](auto v) {
+    row_ = rowFor<decltype(v)>(stored);
+    values_ = convertValues<decltype(v)>;
+  });
   setScaling(scaling);
 }
 

@@ -8,6 +8,7 @@
 #include "io/streams.h"
 #include "io/text_fields.h"
 #include "io/volume_builder.h"
+#include "model/enum_names.h"
 #include "volcast/error.h"
 
 namespace volcast::io {
@@ -15,18 +16,15 @@ namespace volcast::io {
 namespace {
 
 std::optional<StoredType> vtkType(std::string_view t) {
-  const std::string s = toLower(t);
-  if (s == "unsigned_char") return StoredType::U8;
-  if (s == "char" || s == "signed_char") return StoredType::I8;
-  if (s == "unsigned_short") return StoredType::U16;
-  if (s == "short") return StoredType::I16;
-  if (s == "unsigned_int") return StoredType::U32;
-  if (s == "int") return StoredType::I32;
-  if (s == "unsigned_long" || s == "vtktypeuint64") return StoredType::U64;
-  if (s == "long" || s == "vtktypeint64" || s == "vtkidtype") return StoredType::I64;
-  if (s == "float") return StoredType::F32;
-  if (s == "double") return StoredType::F64;
-  return std::nullopt;
+  constexpr EnumName<StoredType> kTypes[] = {
+      {StoredType::U8, "unsigned_char"},  {StoredType::I8, "char"},
+      {StoredType::I8, "signed_char"},    {StoredType::U16, "unsigned_short"},
+      {StoredType::I16, "short"},         {StoredType::U32, "unsigned_int"},
+      {StoredType::I32, "int"},           {StoredType::U64, "unsigned_long"},
+      {StoredType::U64, "vtktypeuint64"}, {StoredType::I64, "long"},
+      {StoredType::I64, "vtktypeint64"},  {StoredType::I64, "vtkidtype"},
+      {StoredType::F32, "float"},         {StoredType::F64, "double"}};
+  return valueNamed(kTypes, toLower(t));
 }
 
 // Walks the file: text lines, and binary or ASCII blocks to skip or read.

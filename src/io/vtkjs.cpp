@@ -8,6 +8,7 @@
 #include "io/streams.h"
 #include "io/text_fields.h"
 #include "io/volume_builder.h"
+#include "model/enum_names.h"
 #include "volcast/error.h"
 #include "volcast/json_limits.h"
 
@@ -16,17 +17,14 @@ namespace volcast::io {
 namespace {
 
 std::optional<StoredType> jsType(const std::string& t) {
-  if (t == "Int8Array") return StoredType::I8;
-  if (t == "Uint8Array" || t == "Uint8ClampedArray") return StoredType::U8;
-  if (t == "Int16Array") return StoredType::I16;
-  if (t == "Uint16Array") return StoredType::U16;
-  if (t == "Int32Array") return StoredType::I32;
-  if (t == "Uint32Array") return StoredType::U32;
-  if (t == "BigInt64Array") return StoredType::I64;
-  if (t == "BigUint64Array") return StoredType::U64;
-  if (t == "Float32Array") return StoredType::F32;
-  if (t == "Float64Array") return StoredType::F64;
-  return std::nullopt;
+  constexpr EnumName<StoredType> kTypes[] = {
+      {StoredType::I8, "Int8Array"},         {StoredType::U8, "Uint8Array"},
+      {StoredType::U8, "Uint8ClampedArray"}, {StoredType::I16, "Int16Array"},
+      {StoredType::U16, "Uint16Array"},      {StoredType::I32, "Int32Array"},
+      {StoredType::U32, "Uint32Array"},      {StoredType::I64, "BigInt64Array"},
+      {StoredType::U64, "BigUint64Array"},   {StoredType::F32, "Float32Array"},
+      {StoredType::F64, "Float64Array"}};
+  return valueNamed(kTypes, t);
 }
 
 template <std::size_t N>

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "volcast/error.h"
+#include "volcast/voxel_visit.h"
 
 namespace volcast {
 
@@ -20,22 +23,15 @@ Volume fill(Dims d, VoxelType type, const std::string& name, const F& valueAt) {
       for (int64_t x = 0; x < d.x; ++x) {
         const double val = valueAt(x, y, z);
         const uint64_t i = uint64_t((z * d.y + y) * d.x + x);
-        switch (type) {
-          case VoxelType::U8:
-            reinterpret_cast<uint8_t*>(raw)[i] = uint8_t(std::clamp(std::lround(val), 0L, 255L));
-            break;
-          case VoxelType::U16:
-            reinterpret_cast<uint16_t*>(raw)[i] =
-                uint16_t(std::clamp(std::lround(val), 0L, 65535L));
-            break;
-          case VoxelType::I16:
-            reinterpret_cast<int16_t*>(raw)[i] =
-                int16_t(std::clamp(std::lround(val), -32768L, 32767L));
-            break;
-          case VoxelType::F32:
-            reinterpret_cast<float*>(raw)[i] = float(val);
-            break;
-        }
+        visitVoxelType(type, [&](auto tag) {
+          using T = decltype(tag);
+          if constexpr (std::is_floating_point_v<T>) {
+            reinterpret_cast<T*>(raw)[i] = T(val);
+          } else {
+            const long lo = std::numeric_limits<T>::lowest(), hi = std::numeric_limits<T>::max();
+            reinterpret_cast<T*>(raw)[i] = T(std::clamp(std::lround(val), lo, hi));
+          }
+        });
       }
     }
   }

@@ -4,11 +4,21 @@
 #include <string>
 #include <utility>
 
+#include "model/enum_names.h"
 #include "volcast/error.h"
 
 namespace volcast {
 
 namespace {
+
+constexpr EnumName<RenderMode> kRenderModes[] = {
+    {RenderMode::Dvr, "dvr"}, {RenderMode::Mip, "mip"}, {RenderMode::Iso, "iso"}};
+constexpr EnumName<EssMode> kEssModes[] = {{EssMode::None, "none"},
+                                           {EssMode::Corners, "corners"},
+                                           {EssMode::Conservative, "conservative"}};
+constexpr EnumName<CpuPath> kCpuPaths[] = {{CpuPath::Fast, "fast"},
+                                           {CpuPath::Reference, "reference"}};
+
 [[noreturn]] void bad(const std::string& field, const std::string& expected, double found) {
   std::string f = std::to_string(found);
   throw Error(ErrorKind::Usage,
@@ -55,51 +65,27 @@ void RenderOptions::validate() const {
 }
 
 std::string_view toString(RenderMode m) noexcept {
-  switch (m) {
-    case RenderMode::Dvr:
-      return "dvr";
-    case RenderMode::Mip:
-      return "mip";
-    case RenderMode::Iso:
-      return "iso";
-  }
-  return "?";
+  return nameOf(kRenderModes, m);
 }
 
 std::string_view toString(EssMode m) noexcept {
-  switch (m) {
-    case EssMode::None:
-      return "none";
-    case EssMode::Corners:
-      return "corners";
-    case EssMode::Conservative:
-      return "conservative";
-  }
-  return "?";
-}
-
-std::optional<RenderMode> parseRenderMode(std::string_view s) noexcept {
-  if (s == "dvr") return RenderMode::Dvr;
-  if (s == "mip") return RenderMode::Mip;
-  if (s == "iso") return RenderMode::Iso;
-  return std::nullopt;
-}
-
-std::optional<EssMode> parseEssMode(std::string_view s) noexcept {
-  if (s == "none") return EssMode::None;
-  if (s == "corners") return EssMode::Corners;
-  if (s == "conservative") return EssMode::Conservative;
-  return std::nullopt;
+  return nameOf(kEssModes, m);
 }
 
 std::string_view toString(CpuPath p) noexcept {
-  return p == CpuPath::Fast ? "fast" : "reference";
+  return nameOf(kCpuPaths, p);
+}
+
+std::optional<RenderMode> parseRenderMode(std::string_view s) noexcept {
+  return valueNamed(kRenderModes, s);
+}
+
+std::optional<EssMode> parseEssMode(std::string_view s) noexcept {
+  return valueNamed(kEssModes, s);
 }
 
 std::optional<CpuPath> parseCpuPath(std::string_view s) noexcept {
-  if (s == "fast") return CpuPath::Fast;
-  if (s == "reference") return CpuPath::Reference;
-  return std::nullopt;
+  return valueNamed(kCpuPaths, s);
 }
 
 }  // namespace volcast

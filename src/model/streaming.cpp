@@ -3,11 +3,17 @@
 #include <cstdio>
 #include <string>
 
+#include "model/enum_names.h"
 #include "volcast/error.h"
 
 namespace volcast {
 
 namespace {
+
+constexpr EnumName<EssPlacement> kEssPlacements[] = {
+    {EssPlacement::Auto, "auto"}, {EssPlacement::Cpu, "cpu"}, {EssPlacement::Gpu, "gpu"}};
+constexpr EnumName<StreamSchedule> kSchedules[] = {{StreamSchedule::Pipelined, "pipelined"},
+                                                   {StreamSchedule::Serial, "serial"}};
 
 [[noreturn]] void bad(const std::string& field, const std::string& expected, long long found) {
   throw Error(ErrorKind::Usage, "streaming options: " + field + ": expected " + expected +
@@ -41,38 +47,19 @@ void StreamingOptions::validate() const {
 }
 
 std::string_view toString(EssPlacement p) noexcept {
-  switch (p) {
-    case EssPlacement::Auto:
-      return "auto";
-    case EssPlacement::Cpu:
-      return "cpu";
-    case EssPlacement::Gpu:
-      return "gpu";
-  }
-  return "?";
-}
-
-std::string_view toString(StreamSchedule s) noexcept {
-  switch (s) {
-    case StreamSchedule::Pipelined:
-      return "pipelined";
-    case StreamSchedule::Serial:
-      return "serial";
-  }
-  return "?";
+  return nameOf(kEssPlacements, p);
 }
 
 std::optional<EssPlacement> parseEssPlacement(std::string_view s) noexcept {
-  if (s == "auto") return EssPlacement::Auto;
-  if (s == "cpu") return EssPlacement::Cpu;
-  if (s == "gpu") return EssPlacement::Gpu;
-  return std::nullopt;
+  return valueNamed(kEssPlacements, s);
+}
+
+std::string_view toString(StreamSchedule s) noexcept {
+  return nameOf(kSchedules, s);
 }
 
 std::optional<StreamSchedule> parseStreamSchedule(std::string_view s) noexcept {
-  if (s == "pipelined") return StreamSchedule::Pipelined;
-  if (s == "serial") return StreamSchedule::Serial;
-  return std::nullopt;
+  return valueNamed(kSchedules, s);
 }
 
 std::string StreamingStats::timelineJson() const {

@@ -6,35 +6,22 @@
 #include <cmath>
 #include <limits>
 
+#include "core/voxel_format.h"
 #include "volcast/error.h"
+#include "volcast/voxel_visit.h"
 
 namespace volcast {
 
+static_assert(int(VoxelType::U8) == 0 && int(VoxelType::U16) == 1 && int(VoxelType::I16) == 2 &&
+                  int(VoxelType::F32) == 3,
+              "core::kVoxelFormats is indexed by VoxelType");
+
 std::size_t voxelSize(VoxelType t) noexcept {
-  switch (t) {
-    case VoxelType::U8:
-      return 1;
-    case VoxelType::U16:
-    case VoxelType::I16:
-      return 2;
-    case VoxelType::F32:
-      return 4;
-  }
-  return 1;
+  return core::voxelFormat(t).bytes;
 }
 
 std::string_view toString(VoxelType t) noexcept {
-  switch (t) {
-    case VoxelType::U8:
-      return "u8";
-    case VoxelType::U16:
-      return "u16";
-    case VoxelType::I16:
-      return "i16";
-    case VoxelType::F32:
-      return "f32";
-  }
-  return "?";
+  return core::voxelFormat(t).name;
 }
 
 std::optional<VoxelType> parseVoxelType(std::string_view s) noexcept {
@@ -46,17 +33,7 @@ std::optional<VoxelType> parseVoxelType(std::string_view s) noexcept {
 }
 
 float sampleScale(VoxelType t) noexcept {
-  switch (t) {
-    case VoxelType::U8:
-      return 1.0f / 255.0f;
-    case VoxelType::U16:
-      return 1.0f / 65535.0f;
-    case VoxelType::I16:
-      return 1.0f / 32767.0f;
-    case VoxelType::F32:
-      return 1.0f;
-  }
-  return 1.0f;
+  return core::voxelFormat(t).scale;
 }
 
 uint64_t physicalMemoryBytes() noexcept {
@@ -123,38 +100,18 @@ void forEach(const Volume& v, F&& f) {
   for (uint64_t i = 0; i < n; ++i)
     f(p[i]);
 }
-
-template <class F>
-void dispatch(VoxelType t, F&& f) {
-  switch (t) {
-    case VoxelType::U8:
-      f(uint8_t{});
-      break;
-    case VoxelType::U16:
-      f(uint16_t{});
-      break;
-    case VoxelType::I16:
-      f(int16_t{});
-      break;
-    case VoxelType::F32:
-      f(float{});
-      break;
-  }
-}
 }  // namespace
 
 double Volume::valueAt(int64_t x, int64_t y, int64_t z) const noexcept {
   const uint64_t i = uint64_t((z * dims_.y + y) * dims_.x + x);
-  double out = 0;
-  dispatch(type_, [&](auto tag) { out = double(as<decltype(tag)>()[i]); });
-  return out;
+  return visitVoxelType(type_, [&](auto tag) { return double(as<decltype(tag)>()[i]); });
 }
 
 ValueRange Volume::valueRange() const {
   if (range_) return *range_;
   if (memory_ != VoxelMemory::Host) return ValueRange{};  // device voxels: given at wrapDevice
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  dispatch(type_, [&](auto tag) {
+  visitVoxelType(type_, [&](auto tag) {
     using T = decltype(tag);
     T mn = std::numeric_limits<T>::max(), mx = std::numeric_limits<T>::lowest();
     forEach<T>(*this, [&](T x) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "volcast/error.h"
+#include "volcast/voxel_visit.h"
 
 namespace volcast::web {
 
@@ -36,20 +37,9 @@ Histogram computeHistogram(const Volume& volume, int bins) {
   h.hi = r.max > r.min ? r.max : r.min + 1;
   const double width = h.hi - h.lo;
   const uint64_t n = volume.voxelCount();
-  switch (volume.type()) {
-    case VoxelType::U8:
-      accumulate(volume.as<uint8_t>(), n, h.lo, width, h.counts);
-      break;
-    case VoxelType::U16:
-      accumulate(volume.as<uint16_t>(), n, h.lo, width, h.counts);
-      break;
-    case VoxelType::I16:
-      accumulate(volume.as<int16_t>(), n, h.lo, width, h.counts);
-      break;
-    case VoxelType::F32:
-      accumulate(volume.as<float>(), n, h.lo, width, h.counts);
-      break;
-  }
+  visitVoxelType(volume.type(), [&](auto tag) {
+    accumulate(volume.as<decltype(tag)>(), n, h.lo, width, h.counts);
+  });
   return h;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <utility>
 
 #include "io/readers.h"
 #include "io/streams.h"
@@ -28,30 +29,15 @@ struct NimDeleter {
 using NimPtr = std::unique_ptr<nifti_image, NimDeleter>;
 
 std::optional<StoredType> niftiType(int dt) {
-  switch (dt) {
-    case DT_UINT8:
-      return StoredType::U8;
-    case DT_INT8:
-      return StoredType::I8;
-    case DT_INT16:
-      return StoredType::I16;
-    case DT_UINT16:
-      return StoredType::U16;
-    case DT_INT32:
-      return StoredType::I32;
-    case DT_UINT32:
-      return StoredType::U32;
-    case DT_INT64:
-      return StoredType::I64;
-    case DT_UINT64:
-      return StoredType::U64;
-    case DT_FLOAT32:
-      return StoredType::F32;
-    case DT_FLOAT64:
-      return StoredType::F64;
-    default:
-      return std::nullopt;
+  constexpr std::pair<int, StoredType> kTypes[] = {
+      {DT_UINT8, StoredType::U8},   {DT_INT8, StoredType::I8},    {DT_INT16, StoredType::I16},
+      {DT_UINT16, StoredType::U16}, {DT_INT32, StoredType::I32},  {DT_UINT32, StoredType::U32},
+      {DT_INT64, StoredType::I64},  {DT_UINT64, StoredType::U64}, {DT_FLOAT32, StoredType::F32},
+      {DT_FLOAT64, StoredType::F64}};
+  for (const auto& [code, type] : kTypes) {
+    if (code == dt) return type;
   }
+  return std::nullopt;
 }
 
 template <class T>
