@@ -2,9 +2,11 @@
 
 #include <cctype>
 #include <cstdio>
+#include <string_view>
 
 #include "volcast/error.h"
 #include "volcast/io.h"
+#include "volcast/name_pattern.h"
 #include "volcast/output_file.h"
 #include "volcast/video.h"
 
@@ -12,23 +14,12 @@ namespace volcast::cli {
 
 namespace {
 
-// One %d, %0Nd or %Nd (N < 10) in the name, %% for a literal percent sign.
-bool oneFrameNumber(const std::string& p) {
-  int conversions = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p[i] != '%') continue;
-    if (i + 1 < p.size() && p[i + 1] == '%') {
-      ++i;
-      continue;
-    }
-    std::size_t j = i + 1;
-    if (j < p.size() && p[j] == '0') ++j;
-    if (j < p.size() && std::isdigit((unsigned char)p[j])) ++j;
-    if (j >= p.size() || p[j] != 'd') return false;
-    ++conversions;
-    i = j;
-  }
-  return conversions == 1;
+// %d, %0Nd or %Nd (N < 10); %% for a literal percent sign.
+bool frameNumber(std::string_view conversion) {
+  std::string_view c = conversion;
+  if (!c.empty() && c[0] == '0') c.remove_prefix(1);
+  if (!c.empty() && std::isdigit((unsigned char)c[0])) c.remove_prefix(1);
+  return c == "d";
 }
 
 class Mp4Output final : public MovieOutput {
@@ -77,7 +68,7 @@ MovieFormat movieFormatFor(const std::string& path, int width, int height) {
     return {true, path};
   }
   if (ext == ".png") {
-    if (!oneFrameNumber(path)) {
+    if (!formatsOneValue(path, frameNumber)) {
       throw Error(ErrorKind::Usage,
                   "-o: a PNG sequence needs one frame number in its name "
                   "(frames_%04d.png), found '" +

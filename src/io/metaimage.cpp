@@ -4,7 +4,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <map>
+#include <string_view>
 #include <vector>
 
 #include "io/readers.h"
@@ -13,6 +15,7 @@
 #include "io/time_steps.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
+#include "volcast/name_pattern.h"
 
 namespace volcast::io {
 
@@ -95,22 +98,13 @@ std::string formatPattern(const std::string& file, const std::string& pattern, i
   return buf;
 }
 
-bool safeIntPattern(const std::string& p) {
-  int conversions = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p[i] != '%') continue;
-    if (i + 1 < p.size() && p[i + 1] == '%') {
-      ++i;
-      continue;
-    }
-    std::size_t j = i + 1;
-    while (j < p.size() && (std::isdigit((unsigned char)p[j]) || p[j] == '0' || p[j] == '-'))
-      ++j;
-    if (j >= p.size() || (p[j] != 'd' && p[j] != 'i') || j - i > 4) return false;
-    ++conversions;
-    i = j;
-  }
-  return conversions == 1;
+// %d or %i, flags and width (digits, '-') at most 3 characters.
+bool sliceNumber(std::string_view conversion) {
+  if (conversion.size() > 4) return false;
+  const char letter = conversion.back();
+  conversion.remove_suffix(1);
+  return (letter == 'd' || letter == 'i') &&
+         conversion.find_first_not_of("0123456789-") == std::string_view::npos;
 }
 
 // What a header says: one step's geometry and type, the steps (NDims = 4), and where the data
@@ -132,7 +126,7 @@ std::vector<std::string> dataFileNames(const MetaHeader& h, const std::string& f
     names = h.listFiles;
   } else if (words.size() >= 3 && h.dataFile.find('%') != std::string::npos) {
     const std::string pattern(words[0]);
-    if (!safeIntPattern(pattern)) {
+    if (!formatsOneValue(pattern, sliceNumber)) {
       throwBadInput(file, "ElementDataFile", "a pattern with one %d", quote(pattern));
     }
     const int64_t lo = intField(file, "ElementDataFile min", words[1]);
@@ -156,6 +150,13 @@ MetaLayout layoutOf(const MetaHeader& h, const std::string& file) {
   const auto get = [&](const char* key) -> const std::string* {
     const auto it = h.fields.find(key);
     return it == h.fields.end() ? nullptr : &it->second;
+  };
+  // The first of a field's names that the header has.
+  const auto getAny = [&](std::initializer_list<const char*> keys) -> const std::string* {
+    for (const char* key : keys) {
+      if (const auto* value = get(key)) return value;
+    }
+    return nullptr;
   };
   if (const auto* ot = get("objecttype"); ot && toLower(*ot) != "image") {
     throwBadInput(file, "ObjectType", "Image", quote(*ot));
@@ -191,25 +192,16 @@ MetaLayout layoutOf(const MetaHeader& h, const std::string& file) {
     d3[i] = dims[i];
   g.dims = {d3[0], d3[1], d3[2]};
   g.spacingField = "ElementSpacing";
-  const std::string* sp = get("elementspacing");
-  if (!sp) sp = get("elementsize");
-  if (sp) {
-    const auto sv = doublesField(file, "ElementSpacing", *sp, std::size_t(ndims), 0);
+  // Spacing and origin: the first three of NDims numbers.
+  const auto axes = [&](const std::string* text, const char* field, auto& axis) {
+    if (!text) return;
+    const auto v = doublesField(file, field, *text, std::size_t(ndims), 0);
     for (std::size_t i = 0; i < nd3; ++i)
-      g.spacing[i] = sv[i];
-  }
-  const std::string* off = get("offset");
-  if (!off) off = get("origin");
-  if (!off) off = get("position");
-  if (off) {
-    const auto o = doublesField(file, "Offset", *off, std::size_t(ndims), 0);
-    for (std::size_t i = 0; i < nd3; ++i)
-      g.origin[i] = o[i];
-  }
-  const std::string* tm = get("transformmatrix");
-  if (!tm) tm = get("rotation");
-  if (!tm) tm = get("orientation");
-  if (tm) {
+      axis[i] = v[i];
+  };
+  axes(getAny({"elementspacing", "elementsize"}), "ElementSpacing", g.spacing);
+  axes(getAny({"offset", "origin", "position"}), "Offset", g.origin);
+  if (const auto* tm = getAny({"transformmatrix", "rotation", "orientation"})) {
     const auto m = doublesField(file, "TransformMatrix", *tm, std::size_t(ndims * ndims), 0);
     // ITK writes each index axis's direction as a consecutive group (column by column).
     for (std::size_t a = 0; a < nd3; ++a)
@@ -344,14 +336,9 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
 
 std::optional<TimeStepLayout> probeMetaImageSteps(std::span<const std::byte> header,
                                                   uint64_t fileSize, const LoadContext& ctx) {
-  const std::string_view text(reinterpret_cast<const char*>(header.data()), header.size());
-  MetaHeader h;
-  try {
-    h = parseMetaHeader(text, ctx.path);
-  } catch (const Error&) {
-    if (header.size() < fileSize) return std::nullopt;  // a header beyond the prefix: the reader's
-    throw;
-  }
+  const auto parsed = parseHeaderPrefix(header, fileSize, ctx.path, parseMetaHeader);
+  if (!parsed) return std::nullopt;
+  const MetaHeader& h = *parsed;
   const MetaLayout layout = layoutOf(h, ctx.path);
   if (layout.steps <= 1) return std::nullopt;
   if (!layout.binary) {

@@ -608,14 +608,9 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
 
 std::optional<TimeStepLayout> probeNrrdSteps(std::span<const std::byte> header, uint64_t fileSize,
                                              const LoadContext& ctx) {
-  const std::string_view text(reinterpret_cast<const char*>(header.data()), header.size());
-  NrrdHeader h;
-  try {
-    h = parseNrrdHeader(text, ctx.path);
-  } catch (const Error&) {
-    if (header.size() < fileSize) return std::nullopt;  // a header beyond the prefix: the reader's
-    throw;
-  }
+  const auto parsed = parseHeaderPrefix(header, fileSize, ctx.path, parseNrrdHeader);
+  if (!parsed) return std::nullopt;
+  const NrrdHeader& h = *parsed;
   const NrrdLayout layout = layoutOf(h, ctx.path);
   if (layout.steps <= 1) return std::nullopt;
   if (!layout.note.empty()) ctx.note(layout.note);

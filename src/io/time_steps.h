@@ -6,11 +6,14 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/load_context.h"
 #include "io/volume_builder.h"
+#include "volcast/error.h"
 
 namespace volcast::io {
 
@@ -51,6 +54,21 @@ std::optional<TimeStepLayout> probeMetaImageSteps(std::span<const std::byte> hea
                                                   uint64_t fileSize, const LoadContext& ctx);
 std::optional<TimeStepLayout> probeNiftiSteps(std::span<const std::byte> header, uint64_t fileSize,
                                               const LoadContext& ctx);
+
+// A text header parsed from the prefix by parse(text, path); nullopt when it fails where the
+// header may run on past the prefix (the full reader reports that), else its error.
+template <class Parse>
+auto parseHeaderPrefix(std::span<const std::byte> header, uint64_t fileSize,
+                       const std::string& path, Parse parse)
+    -> std::optional<decltype(parse(std::string_view{}, path))> {
+  const std::string_view text(reinterpret_cast<const char*>(header.data()), header.size());
+  try {
+    return parse(text, path);
+  } catch (const Error&) {
+    if (header.size() < fileSize) return std::nullopt;
+    throw;
+  }
+}
 
 // A file's size through the input guard (a regular file, recorded as an input).
 uint64_t inputFileSize(const std::string& path, const std::string& field);
