@@ -4,6 +4,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "volcast/error.h"
 
@@ -27,22 +28,26 @@ float floatOf(uint32_t k) {
   return f;
 }
 
+// The neighbouring keys lo, hi where pred, monotonic over [-inf, +inf] and different at the two
+// ends (the callers check), changes value.
+template <class P>
+std::pair<uint32_t, uint32_t> bisectKeys(P pred) {
+  const bool atLow = pred(-kInf);
+  uint32_t lo = keyOf(-kInf), hi = keyOf(kInf);
+  while (hi - lo > 1) {
+    const uint32_t mid = lo + (hi - lo) / 2;
+    (pred(floatOf(mid)) == atLow ? lo : hi) = mid;
+  }
+  return {lo, hi};
+}
+
 // Smallest float with pred true, for pred false...false true...true over [-inf, +inf]; NaN
 // (never) when pred is false everywhere.
 template <class P>
 float lowestTrue(P pred) {
   if (pred(-kInf)) return -kInf;
   if (!pred(kInf)) return kNever;
-  uint32_t lo = keyOf(-kInf), hi = keyOf(kInf);  // pred(lo) false, pred(hi) true
-  while (hi - lo > 1) {
-    const uint32_t mid = lo + (hi - lo) / 2;
-    if (pred(floatOf(mid))) {
-      hi = mid;
-    } else {
-      lo = mid;
-    }
-  }
-  return floatOf(hi);
+  return floatOf(bisectKeys(pred).second);
 }
 
 // Largest float with pred true, for pred true...true false...false; NaN when never true.
@@ -50,16 +55,7 @@ template <class P>
 float highestTrue(P pred) {
   if (pred(kInf)) return kInf;
   if (!pred(-kInf)) return kNever;
-  uint32_t lo = keyOf(-kInf), hi = keyOf(kInf);  // pred(lo) true, pred(hi) false
-  while (hi - lo > 1) {
-    const uint32_t mid = lo + (hi - lo) / 2;
-    if (pred(floatOf(mid))) {
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return floatOf(lo);
+  return floatOf(bisectKeys(pred).first);
 }
 
 }  // namespace

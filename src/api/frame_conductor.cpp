@@ -4,19 +4,10 @@
 #include <utility>
 
 #include "model/frame_setup.h"
+#include "model/stopwatch.h"
 #include "volcast/error.h"
 
 namespace volcast {
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-}  // namespace
 
 FrameConductor::FrameConductor(std::unique_ptr<Stage2Target> target) : target_(std::move(target)) {}
 

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 #include <new>
+#include <utility>
 
 #include "io/readers.h"
 #include "io/streams.h"
@@ -131,8 +132,8 @@ std::string formatByMagic(std::span<const std::byte> bytes) {
   return "";
 }
 
-[[noreturn, maybe_unused]] void notBuiltIn(const std::string& path, const std::string& format,
-                                           const std::string& package) {
+[[noreturn]] void notBuiltIn(const std::string& path, const std::string& format,
+                             const std::string& package) {
   throw Error(ErrorKind::Runtime, path + ": format " + format + ": volcast was built without " +
                                       package + " (install it and reconfigure)");
 }
@@ -146,30 +147,27 @@ Volume readFile(const std::string& format, const std::string& path,
   if (format == "slc") return io::readSlc(file, ctx);
   if (format == "mgh") return io::readMgh(file, ctx);
   if (format == "vtkjs") return io::readVtkJs(file, ctx);
-  if (format == "nifti") {
 #ifdef VOLCAST_WITH_NIFTI
-    return io::readNifti(file, ctx);
-#else
-    notBuiltIn(path, format, "nifticlib (libnifti2-dev)");
+  if (format == "nifti") return io::readNifti(file, ctx);
 #endif
-  }
-  if (format == "vdb") {
 #ifdef VOLCAST_WITH_VDB
-    return io::readVdb(file, ctx);
-#else
-    notBuiltIn(path, format, "OpenVDB (libopenvdb-dev)");
+  if (format == "vdb") return io::readVdb(file, ctx);
 #endif
-  }
-  if (format == "dicom") {
 #ifdef VOLCAST_WITH_DICOM
+  if (format == "dicom") {
     if (file->size() >= 4 && std::memcmp(file->bytes().data(), "PK\x03\x04", 4) == 0) {
       return io::readDicomZip(file, ctx);
     }
     if (path.empty()) return io::readDicomZip(file, ctx);  // memory input: zip only
     return io::readDicom(path, ctx);
-#else
-    notBuiltIn(path, format, "GDCM (libgdcm-dev)");
+  }
 #endif
+  // Formats that need a library this build was configured without (the ones above are built).
+  const std::pair<const char*, const char*> kOptional[] = {{"nifti", "nifticlib (libnifti2-dev)"},
+                                                           {"vdb", "OpenVDB (libopenvdb-dev)"},
+                                                           {"dicom", "GDCM (libgdcm-dev)"}};
+  for (const auto& [name, package] : kOptional) {
+    if (format == name) notBuiltIn(path, format, package);
   }
   throwBadInput(path, "format", "a supported volume format", "'" + format + "'");
 }

@@ -12,6 +12,7 @@
 #include "io/streams.h"
 #include "io/text_fields.h"
 #include "io/volume_builder.h"
+#include "model/json_document.h"
 #include "volcast/error.h"
 #include "volcast/input_file.h"
 #include "volcast/io.h"
@@ -80,13 +81,7 @@ Volume readRawDescription(const std::shared_ptr<MappedFile>& f, const RawDescrip
 
 RawDescription fromSidecar(const std::string& sidecar, const std::string& rawPath) {
   const std::string text = readInputFile(sidecar, kMaxSidecarBytes, "sidecar");
-  checkJsonNesting(text, sidecar);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throwBadInput(sidecar, "JSON", "a raw-volume description", e.what());
-  }
+  nlohmann::json j = parseJsonDocument(text, sidecar, "a raw-volume description");
   RawDescription d;
   try {
     const auto dims = j.at("dims").get<std::vector<int64_t>>();

@@ -109,39 +109,38 @@ std::string countText(std::size_t minCount, std::size_t maxCount, const char* wh
   if (maxCount <= minCount) return std::to_string(minCount) + " " + what;
   return std::to_string(minCount) + " to " + std::to_string(maxCount) + " " + what;
 }
+
+// minCount to maxCount words, each parsed by parse (an optional of T); what names them in errors.
+template <class T, class Parse>
+std::vector<T> listField(const std::string& file, const std::string& field, std::string_view value,
+                         std::size_t minCount, std::size_t maxCount, const char* what,
+                         Parse parse) {
+  const auto words = splitWords(value);
+  maxCount = std::max(maxCount, minCount);
+  if (words.size() < minCount || words.size() > maxCount) {
+    throwBadInput(file, field, countText(minCount, maxCount, what), quote(value));
+  }
+  std::vector<T> out;
+  for (auto w : words) {
+    const auto v = parse(w);
+    if (!v) throwBadInput(file, field, countText(minCount, maxCount, what), quote(value));
+    out.push_back(*v);
+  }
+  return out;
+}
 }  // namespace
 
 std::vector<int64_t> intsField(const std::string& file, const std::string& field,
                                std::string_view value, std::size_t minCount, std::size_t maxCount) {
-  const auto words = splitWords(value);
-  maxCount = std::max(maxCount, minCount);
-  if (words.size() < minCount || words.size() > maxCount) {
-    throwBadInput(file, field, countText(minCount, maxCount, "integers"), quote(value));
-  }
-  std::vector<int64_t> out;
-  for (auto w : words) {
-    const auto v = parseInt(w);
-    if (!v) throwBadInput(file, field, countText(minCount, maxCount, "integers"), quote(value));
-    out.push_back(*v);
-  }
-  return out;
+  return listField<int64_t>(file, field, value, minCount, maxCount, "integers",
+                            [](std::string_view w) { return parseInt(w); });
 }
 
 std::vector<double> doublesField(const std::string& file, const std::string& field,
                                  std::string_view value, std::size_t minCount,
                                  std::size_t maxCount) {
-  const auto words = splitWords(value);
-  maxCount = std::max(maxCount, minCount);
-  if (words.size() < minCount || words.size() > maxCount) {
-    throwBadInput(file, field, countText(minCount, maxCount, "numbers"), quote(value));
-  }
-  std::vector<double> out;
-  for (auto w : words) {
-    const auto v = parseDouble(w);
-    if (!v) throwBadInput(file, field, countText(minCount, maxCount, "numbers"), quote(value));
-    out.push_back(*v);
-  }
-  return out;
+  return listField<double>(file, field, value, minCount, maxCount, "numbers",
+                           [](std::string_view w) { return parseDouble(w); });
 }
 
 bool LineReader::next(std::string_view& line) {

@@ -9,6 +9,7 @@
 #include "io/text_fields.h"
 #include "io/volume_builder.h"
 #include "model/enum_names.h"
+#include "model/json_document.h"
 #include "volcast/error.h"
 #include "volcast/json_limits.h"
 
@@ -49,14 +50,8 @@ std::array<double, N> numbers(const nlohmann::json& j, const char* key, const st
 Volume readVtkJs(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const std::string& file = ctx.path;
   const auto bytes = f->bytes();
-  checkJsonNesting({reinterpret_cast<const char*>(bytes.data()), bytes.size()}, file);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(reinterpret_cast<const char*>(bytes.data()),
-                              reinterpret_cast<const char*>(bytes.data()) + bytes.size());
-  } catch (const nlohmann::json::exception& e) {
-    throwBadInput(file, "JSON", "vtk.js dataset metadata", e.what());
-  }
+  nlohmann::json j = parseJsonDocument({reinterpret_cast<const char*>(bytes.data()), bytes.size()},
+                                       file, "vtk.js dataset metadata");
   try {
     if (!j.is_object() || j.value("vtkClass", "") != "vtkImageData") {
       throwBadInput(file, "vtkClass", "vtkImageData",

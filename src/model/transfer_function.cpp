@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "model/json_document.h"
+#include "model/tf_presets.h"
 #include "volcast/error.h"
 #include "volcast/input_file.h"
 #include "volcast/json_limits.h"
@@ -80,13 +82,7 @@ ControlPoint TransferFunction::evaluate(float x) const {
 }
 
 TransferFunction TransferFunction::fromJson(const std::string& text, const std::string& source) {
-  checkJsonNesting(text, source);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throwBadInput(source, "JSON", "a valid JSON document", e.what());
-  }
+  nlohmann::json j = parseJsonDocument(text, source, "a valid JSON document");
   if (!j.is_object()) throwBadInput(source, "document", "a JSON object", j.type_name());
   std::optional<std::pair<float, float>> window;
   if (j.contains("window") && !j["window"].is_null()) {
@@ -154,11 +150,8 @@ TransferFunction TransferFunction::fromSpec(const std::string& spec) {
   if (looksLikeJson || std::filesystem::exists(std::filesystem::symlink_status(spec, ec))) {
     return load(spec);
   }
-  std::string names;
-  for (const std::string& n : presetNames())
-    names += (names.empty() ? "" : ", ") + n;
-  throw Error(ErrorKind::Usage,
-              "--tf: expected a preset (" + names + ") or a .json file, found '" + spec + "'");
+  throw Error(ErrorKind::Usage, "--tf: expected a preset (" + presetNameList() +
+                                    ") or a .json file, found '" + spec + "'");
 }
 
 }  // namespace volcast

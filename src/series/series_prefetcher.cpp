@@ -7,14 +7,9 @@
 #include <mutex>
 #include <thread>
 
-namespace volcast {
+#include "model/stopwatch.h"
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-}  // namespace
+namespace volcast {
 
 struct SeriesPrefetcher::State {
   enum class Job { Idle, Queued, Running };
