@@ -50,6 +50,12 @@ struct MetaHeader {
   std::size_t dataOffset = 0;  // .mha: first byte after the ElementDataFile line
 };
 
+// A field by its lower-case key; null when the header has none.
+const std::string* fieldOf(const MetaHeader& h, const char* key) {
+  const auto it = h.fields.find(key);
+  return it == h.fields.end() ? nullptr : &it->second;
+}
+
 MetaHeader parseMetaHeader(std::string_view text, const std::string& file) {
   MetaHeader h;
   LineReader lines(text);
@@ -147,10 +153,7 @@ std::vector<std::string> dataFileNames(const MetaHeader& h, const std::string& f
 
 MetaLayout layoutOf(const MetaHeader& h, const std::string& file) {
   MetaLayout out;
-  const auto get = [&](const char* key) -> const std::string* {
-    const auto it = h.fields.find(key);
-    return it == h.fields.end() ? nullptr : &it->second;
-  };
+  const auto get = [&](const char* key) { return fieldOf(h, key); };
   // The first of a field's names that the header has.
   const auto getAny = [&](std::initializer_list<const char*> keys) -> const std::string* {
     for (const char* key : keys) {
@@ -229,8 +232,7 @@ MetaLayout layoutOf(const MetaHeader& h, const std::string& file) {
 Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const auto bytes = f->bytes();
   // The text header is short; never scan a whole binary .mha for lines.
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  const MetaHeader h = parseMetaHeader(text, ctx.path);
+  const MetaHeader h = parseMetaHeader(asText(bytes), ctx.path);
   const MetaLayout layout = layoutOf(h, ctx.path);
   if (layout.steps != 1) {
     // From a file, loadVolume reads one step (time_steps.h); memory input stays 3-D.
@@ -243,10 +245,6 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
   const std::string* typeText = &layout.typeText;
   const bool compressed = layout.compressed, binary = layout.binary;
   const int64_t headerSize = layout.headerSize;
-  const auto get = [&](const char* key) -> const std::string* {
-    const auto it = h.fields.find(key);
-    return it == h.fields.end() ? nullptr : &it->second;
-  };
 
   // The data: LOCAL (after the header), one file, a LIST, or a printf pattern of slice files.
   struct Part {
@@ -300,7 +298,7 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
     if (auto v = tryWrapMapped(spec, parts[0].file, parts[0].offset, ctx)) return std::move(*v);
   }
   if (compressed) {
-    if (const auto* cs = get("compresseddatasize")) {
+    if (const auto* cs = fieldOf(h, "compresseddatasize")) {
       const auto stated = parseInt(*cs);
       const std::size_t actual =
           parts[0].file->size() - std::min(parts[0].file->size(), parts[0].offset);

@@ -449,8 +449,7 @@ struct DataPart {
 
 Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const auto bytes = f->bytes();
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  const NrrdHeader h = parseNrrdHeader(text, ctx.path);
+  const NrrdHeader h = parseNrrdHeader(asText(bytes), ctx.path);
   const NrrdLayout layout = layoutOf(h, ctx.path);
   if (layout.steps > 1) {
     // From a file, loadVolume reads one step (time_steps.h); memory input stays 3-D.

@@ -2,13 +2,20 @@
 // BadInput error naming the file and the field.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace volcast::io {
+
+// A file's bytes read in place as text (headers are parsed where they lie, never copied).
+inline std::string_view asText(std::span<const std::byte> bytes) noexcept {
+  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
 
 std::string_view trim(std::string_view s) noexcept;
 std::string toLower(std::string_view s);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/load_context.h"
+#include "io/text_fields.h"
 #include "io/volume_builder.h"
 #include "volcast/error.h"
 
@@ -61,7 +62,7 @@ template <class Parse>
 auto parseHeaderPrefix(std::span<const std::byte> header, uint64_t fileSize,
                        const std::string& path, Parse parse)
     -> std::optional<decltype(parse(std::string_view{}, path))> {
-  const std::string_view text(reinterpret_cast<const char*>(header.data()), header.size());
+  const std::string_view text = asText(header);
   try {
     return parse(text, path);
   } catch (const Error&) {

@@ -115,7 +115,7 @@ void decodeBinary(ByteReader& r, const BinaryLayout& L, VoxelWriter& w, uint64_t
 Volume readVti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const std::string& file = ctx.path;
   const auto bytes = f->bytes();
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const std::string_view text = asText(bytes);
   const XmlDocument doc = parseXml(text, file);
   const XmlElement& root = *doc.root;
   if (root.name != "VTKFile")
@@ -273,7 +273,7 @@ Volume readVti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
       appended && appended->attribute("encoding") ? *appended->attribute("encoding") : "raw";
   const auto tail = bytes.subspan(at);
   if (encoding == "base64") {
-    const std::string_view t(reinterpret_cast<const char*>(tail.data()), tail.size());
+    const std::string_view t = asText(tail);
     const std::size_t end = t.find_first_of("_<");  // the next array or the closing tag
     Base64Reader r(t.substr(0, end), file, "AppendedData base64");
     const long double maxIn = (long double)std::min(t.size(), end) * 3 / 4 + 3;

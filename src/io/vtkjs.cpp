@@ -50,8 +50,7 @@ std::array<double, N> numbers(const nlohmann::json& j, const char* key, const st
 Volume readVtkJs(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const std::string& file = ctx.path;
   const auto bytes = f->bytes();
-  nlohmann::json j = parseJsonDocument({reinterpret_cast<const char*>(bytes.data()), bytes.size()},
-                                       file, "vtk.js dataset metadata");
+  nlohmann::json j = parseJsonDocument(asText(bytes), file, "vtk.js dataset metadata");
   try {
     if (!j.is_object() || j.value("vtkClass", "") != "vtkImageData") {
       throwBadInput(file, "vtkClass", "vtkImageData",
