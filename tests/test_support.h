@@ -34,10 +34,10 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs a shell command line, collecting its stdout and stderr.
-inline CommandResult runCommand(const std::string& commandLine) {
+// Runs a shell command line, collecting its stdout (the line redirects stderr as it likes).
+inline CommandResult runShell(const std::string& commandLine) {
   CommandResult r;
-  FILE* p = popen((commandLine + " 2>&1").c_str(), "r");
+  FILE* p = popen(commandLine.c_str(), "r");
   if (!p) return r;
   char buf[4096];
   std::size_t n;
@@ -46,6 +46,11 @@ inline CommandResult runCommand(const std::string& commandLine) {
   const int status = pclose(p);
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+// Runs a shell command line, collecting its stdout and stderr.
+inline CommandResult runCommand(const std::string& commandLine) {
+  return runShell(commandLine + " 2>&1");
 }
 
 #ifdef VOLCAST_CLI_PATH

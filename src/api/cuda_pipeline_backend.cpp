@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "api/cuda_octree_upload.h"
 #include "api/cuda_voxel_kind.h"
 #include "api/frame_conductor.h"
 #include "api/stream_stats.h"
@@ -218,17 +219,7 @@ class CudaStreamedTarget final : public Stage2Target {
   void ensureGpuOctree(const accel::MinMaxOctree& octree) {
     if (gpuOctreeReady_) return;
     if (!gpuBuilder_) gpuBuilder_ = std::make_unique<cuda::GpuWorklistBuilder>();
-    cuda::OctreeUpload up;
-    up.nodes = reinterpret_cast<const float*>(octree.levelData(0));
-    up.nodeCount = octree.nodeCount();
-    up.levels = octree.levelCount();
-    up.leafSize = octree.leafSize();
-    up.dims = octree.volumeDims();
-    for (int l = 0; l < up.levels; ++l) {
-      up.levelDims.push_back(octree.levelDims(l));
-      up.levelOffset.push_back(size_t(octree.levelData(l) - octree.levelData(0)));
-    }
-    gpuBuilder_->setOctree(up);
+    gpuBuilder_->setOctree(octreeUpload(octree));
     gpuOctreeReady_ = true;
   }
 

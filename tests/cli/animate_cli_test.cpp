@@ -210,12 +210,7 @@ std::string runOnTerminal(const std::vector<std::string>& args) {
   const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
   if (pid == 0) {
     ::setenv("VOLCAST_PROGRESS_DELAY", "0", 1);  // draw at once: the movie is short
-    std::vector<char*> argv{const_cast<char*>(VOLCAST_CLI_PATH)};
-    for (const auto& a : args)
-      argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(VOLCAST_CLI_PATH, argv.data());
-    std::_Exit(127);
+    harden::execCli(VOLCAST_CLI_PATH, args);
   }
   std::string out;
   char buf[4096];

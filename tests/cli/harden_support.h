@@ -57,6 +57,16 @@ inline std::string slurp(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// In a forked child: replaces it with the CLI at cli run on args (exit 127 when that fails).
+[[noreturn]] inline void execCli(const char* cli, const std::vector<std::string>& args) {
+  std::vector<char*> argv{const_cast<char*>(cli)};
+  for (const auto& a : args)
+    argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(cli, argv.data());
+  std::_Exit(127);
+}
+
 // A child running the CLI with stdout and stderr going to files in dir.
 class Child {
  public:
@@ -114,12 +124,7 @@ class Child {
     std::FILE* e = std::freopen(errPath_.c_str(), "w", stderr);
     (void)o, (void)e;
     const char* cli = std::getenv("VOLCAST_CLI") ? std::getenv("VOLCAST_CLI") : VOLCAST_CLI_PATH;
-    std::vector<char*> argv{const_cast<char*>(cli)};
-    for (const auto& a : args)
-      argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(cli, argv.data());
-    std::_Exit(127);
+    execCli(cli, args);
   }
   void finish(int status, const struct rusage& ru) {
     done_ = true;

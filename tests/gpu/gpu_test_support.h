@@ -23,6 +23,7 @@
 #include "cpu/cpu_renderer.h"
 #include "cuda/cuda_renderer.h"
 #include "model/frame_setup.h"
+#include "render_modes.h"
 #include "render_scene.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
@@ -120,16 +121,8 @@ inline std::vector<std::pair<std::string, Camera>> testCameras(const Volume& v) 
           {"inside", Camera::lookAt(inside, ahead, {0, 0, 1}, 70.0f)}};
 }
 
-struct ModeCase {
-  const char* name;
-  RenderMode mode;
-  bool shading;
-};
-constexpr ModeCase kModes[] = {{"dvr-shaded", RenderMode::Dvr, true},
-                               {"dvr-unshaded", RenderMode::Dvr, false},
-                               {"mip", RenderMode::Mip, false},
-                               {"iso-shaded", RenderMode::Iso, true},
-                               {"iso-unshaded", RenderMode::Iso, false}};
+using testing::kModes;
+using testing::ModeCase;
 
 // The first `modes` of kModes, each with every test camera, named name/mode/camera;
 // isosurfaces at 45 % of the TF's window.

@@ -10,6 +10,7 @@
 #include "accel/minmax_octree.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
+#include "api/cuda_octree_upload.h"
 #include "api/cuda_pipeline_backend.h"
 #include "cuda/gpu_worklist_builder.h"
 #include "gpu_test_support.h"
@@ -171,17 +172,7 @@ void compareGpuAndCpuLists(const Volume& v, const Camera& cam, RenderOptions o, 
       accel::WorklistBuilder(tree).build(f, ranges, 0, f.tiles.tileCount(), wo, cpu);
 
   cuda::GpuWorklistBuilder gpu;
-  cuda::OctreeUpload up;
-  up.nodes = reinterpret_cast<const float*>(tree.levelData(0));
-  up.nodeCount = tree.nodeCount();
-  up.levels = tree.levelCount();
-  up.leafSize = tree.leafSize();
-  up.dims = tree.volumeDims();
-  for (int l = 0; l < up.levels; ++l) {
-    up.levelDims.push_back(tree.levelDims(l));
-    up.levelOffset.push_back(size_t(tree.levelData(l) - tree.levelData(0)));
-  }
-  gpu.setOctree(up);
+  gpu.setOctree(octreeUpload(tree));
   const cuda::GpuBuildResult gr = gpu.build(
       f, cuda::makeRangeTable(table.data(), int(table.size()), f.march),
       ess == EssMode::Conservative ? cuda::GpuEssMode::Conservative : cuda::GpuEssMode::Corners,

@@ -12,6 +12,7 @@
 
 #include "cpu/fast_renderer.h"
 #include "cpu_fast_path_support.h"
+#include "render_modes.h"
 #include "volcast_testing/procedural.h"
 
 namespace volcast {
@@ -86,15 +87,8 @@ FastPathCase randomCase(VoxelType type, RenderMode mode, bool shaded, std::mt199
   return c;
 }
 
-struct ModeCase {
-  RenderMode mode;
-  bool shaded;
-  const char* name;
-};
-constexpr ModeCase kModes[] = {{RenderMode::Dvr, true, "dvr-shaded"},
-                               {RenderMode::Dvr, false, "dvr-unshaded"},
-                               {RenderMode::Mip, false, "mip"},
-                               {RenderMode::Iso, true, "iso"}};
+using testing::ModeCase;
+constexpr auto kModes = testing::kFourModes;
 constexpr VoxelType kTypes[] = {VoxelType::U8, VoxelType::U16, VoxelType::I16, VoxelType::F32};
 
 TEST(CpuFastPath, MatchesTheReferenceOnRandomVolumesOfEveryTypeAndMode) {
@@ -102,7 +96,7 @@ TEST(CpuFastPath, MatchesTheReferenceOnRandomVolumesOfEveryTypeAndMode) {
   for (VoxelType type : kTypes) {
     for (const ModeCase& m : kModes) {
       for (int rep = 0; rep < 4; ++rep) {
-        const FastPathCase c = randomCase(type, m.mode, m.shaded, rng);
+        const FastPathCase c = randomCase(type, m.mode, m.shading, rng);
         SCOPED_TRACE(std::string(toString(type)) + " " + m.name + " case " + std::to_string(rep) +
                      " (seed " + std::to_string(baseSeed()) + ")");
         const EssMode ess = rep % 2 ? EssMode::Conservative : EssMode::None;
@@ -124,7 +118,7 @@ TEST(CpuFastPath, EveryCompiledTargetMatchesTheReference) {
     cpu::setPacketKernelForTest(&kernel);
     for (VoxelType type : {VoxelType::U8, VoxelType::U16, VoxelType::F32}) {
       for (const ModeCase& m : kModes) {
-        const FastPathCase c = randomCase(type, m.mode, m.shaded, rng);
+        const FastPathCase c = randomCase(type, m.mode, m.shading, rng);
         SCOPED_TRACE(std::string(kernel.target) + " (" + std::to_string(kernel.lanes) + " lanes) " +
                      std::string(toString(type)) + " " + m.name);
         RenderStats s;
@@ -140,7 +134,7 @@ TEST(CpuFastPath, EveryCompiledTargetMatchesTheReference) {
 TEST(CpuFastPath, CornerListsMatchTheReferenceWithTheSameLists) {
   std::mt19937 rng(baseSeed() + 1);
   for (const ModeCase& m : kModes) {
-    FastPathCase c = randomCase(VoxelType::U8, m.mode, m.shaded, rng);
+    FastPathCase c = randomCase(VoxelType::U8, m.mode, m.shading, rng);
     c.volume = std::make_shared<Volume>(testing::sparseBlobs(40, 5, unsigned(rng())));
     c.camera = Camera::orbit(*c.volume, 35, 25);
     SCOPED_TRACE(m.name);
@@ -152,7 +146,7 @@ TEST(CpuFastPath, ConservativeSkippingIsExactAgainstNone) {
   std::mt19937 rng(baseSeed() + 2);
   for (VoxelType type : kTypes) {
     for (const ModeCase& m : kModes) {
-      FastPathCase c = randomCase(type, m.mode, m.shaded, rng);
+      FastPathCase c = randomCase(type, m.mode, m.shading, rng);
       // Sparse: blobs in an empty background (other types: the u8 blobs converted).
       const Volume blobs = testing::sparseBlobs(32 + int(rng() % 16), 5, unsigned(rng()));
       c.volume = std::make_shared<Volume>(testing::convertVoxels(blobs, type));
@@ -177,7 +171,7 @@ TEST(CpuFastPath, ConservativeSkippingIsExactAgainstNone) {
 TEST(CpuFastPath, TheImageDoesNotDependOnTheThreadCount) {
   std::mt19937 rng(baseSeed() + 3);
   for (const ModeCase& m : kModes) {
-    const FastPathCase c = randomCase(VoxelType::U8, m.mode, m.shaded, rng);
+    const FastPathCase c = randomCase(VoxelType::U8, m.mode, m.shading, rng);
     SCOPED_TRACE(m.name);
     const Image one = testing::renderCase(c, CpuPath::Fast, EssMode::Conservative, 1, nullptr);
     for (int threads : {2, 7}) {
@@ -191,7 +185,7 @@ TEST(CpuFastPath, MatchesTheReferenceOnDegenerateVolumes) {
   std::mt19937 rng(baseSeed() + 5);
   for (const Dims d : {Dims{1, 17, 9}, Dims{13, 1, 1}, Dims{2, 2, 2}, Dims{1, 1, 1}}) {
     for (const ModeCase& m : kModes) {
-      FastPathCase c = randomCase(VoxelType::U8, m.mode, m.shaded, rng);
+      FastPathCase c = randomCase(VoxelType::U8, m.mode, m.shading, rng);
       c.volume = std::make_shared<Volume>(testing::randomVolume(d, VoxelType::U8, unsigned(rng())));
       c.camera = Camera::orbit(*c.volume, 40, 25);
       SCOPED_TRACE(std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) +

@@ -13,6 +13,7 @@
 #include "dist/layers.h"
 #include "dist/part_box.h"
 #include "model/frame_setup.h"
+#include "render_modes.h"
 #include "test_seed.h"
 #include "test_support.h"
 #include "volcast/error.h"
@@ -79,16 +80,6 @@ Rendered renderInParts(const Volume& whole, const Frame& f, int parts) {
   return out;
 }
 
-struct Mode {
-  const char* name;
-  RenderMode mode;
-  bool shading;
-};
-const Mode kModes[] = {{"dvr shaded", RenderMode::Dvr, true},
-                       {"dvr unshaded", RenderMode::Dvr, false},
-                       {"mip", RenderMode::Mip, false},
-                       {"iso", RenderMode::Iso, true}};
-
 // Outside (orbit), inside (the eye in the volume, looking across it) and orthographic.
 std::vector<std::pair<std::string, Camera>> cameras(const Volume& v) {
   const WorldBox b = worldBox(v);
@@ -115,7 +106,7 @@ void expectSameImage(const Rendered& whole, const Rendered& parts, const std::st
 void checkAllSplits(std::shared_ptr<const Volume> v, TransferFunction tf, CpuPath path, EssMode ess,
                     const std::string& label) {
   for (const auto& [camName, cam] : cameras(*v)) {
-    for (const Mode& m : kModes) {
+    for (const testing::ModeCase& m : testing::kFourModes) {
       Frame f{cam, tf, {}};
       f.options.width = 40;
       f.options.height = 32;

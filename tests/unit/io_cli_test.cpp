@@ -1,9 +1,6 @@
 // The I/O commands through the real CLI binary: info (text and JSON), convert to NRRD, render
 // to 16-bit PNG and OpenEXR; bad input exits 2 with a message naming file and field; no
 // progress bar when stderr is not a terminal.
-#include <sys/wait.h>
-#include <cstdio>
-
 #include "io_test_util.h"
 #include "test_support.h"
 #include "volcast_testing/procedural.h"
@@ -18,20 +15,12 @@ struct CliRun {
   std::string out, err;
 };
 
+// stdout and stderr apart: the tests check that messages go to stderr only.
 CliRun runCli(const std::string& args, const TempDir& dir) {
   const std::string errFile = dir.file("stderr.txt");
-  const std::string cmd = std::string(VOLCAST_CLI_PATH) + " " + args + " 2>" + errFile;
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0)
-    r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = iotest::readBytes(errFile);
-  return r;
+  const testing::CommandResult r =
+      testing::runShell(std::string(VOLCAST_CLI_PATH) + " " + args + " 2>" + errFile);
+  return {r.exitCode, r.output, iotest::readBytes(errFile)};
 }
 
 TEST(IoCli, InfoPrintsGeometryStatisticsAndEmptiness) {

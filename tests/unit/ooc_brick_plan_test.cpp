@@ -25,6 +25,16 @@ core::BrickLayout layoutOf(const Volume& v, int shift, int apron = 1) {
   return core::makeBrickLayout({int(v.dims().x), int(v.dims().y), int(v.dims().z)}, shift, apron);
 }
 
+// The bricks' ranges from an octree of the given leaf size, as the renderers take them.
+accel::BrickRanges rangesOf(const Volume& v, const core::BrickLayout& l, int leafSize) {
+  return accel::BrickRanges::fromOctree(accel::MinMaxOctree::build(v, leafSize), l);
+}
+
+accel::OpacityRangeTable rangeTableOf(const std::vector<core::Vec4>& table,
+                                      const core::FrameParams& f) {
+  return accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march, 1.0f);
+}
+
 // Every pixel ray of the frame that enters the volume box: f(x, y, ray, k0, k1), k0..k1 its
 // lattice samples.
 template <class F>
@@ -100,8 +110,7 @@ TEST(OocPlan, EveryBrickAContributingSampleLiesInIsRequested) {
   std::mt19937 rng(9);
   auto v = std::make_shared<Volume>(testing::sparseBlobs(40, 4, 17));
   const core::BrickLayout l = layoutOf(*v, 3);
-  const accel::MinMaxOctree tree = accel::MinMaxOctree::build(*v, 8);
-  const accel::BrickRanges br = accel::BrickRanges::fromOctree(tree, l);
+  const accel::BrickRanges br = rangesOf(*v, l, 8);
   const core::DenseGrid<uint8_t> grid{v->as<uint8_t>(), l.dims, 1.0f / 255};
   for (int trial = 0; trial < 12; ++trial) {
     RenderOptions o;
@@ -113,8 +122,7 @@ TEST(OocPlan, EveryBrickAContributingSampleLiesInIsRequested) {
         trial % 4 == 0 ? testing::insideCamera(rng, *v) : testing::randomOrbitCamera(rng, *v);
     const core::FrameParams f = makeFrameParams(*v, cam, tf, o);
     const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
-    const accel::OpacityRangeTable rt =
-        accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march, 1.0f);
+    const accel::OpacityRangeTable rt = rangeTableOf(table, f);
     const accel::BrickNeeds needs = accel::planBrickNeeds(l, br, rt, f);
     const std::set<uint32_t> needed(needs.needed.begin(), needs.needed.end());
     EXPECT_EQ(needed.size(), needs.needed.size()) << "each brick once";
@@ -147,8 +155,7 @@ TEST(OocPlan, EveryBrickAContributingSampleLiesInIsRequested) {
 TEST(OocPlan, IsosurfacesRequestTheNeighboursOfCrossingBricks) {
   auto v = std::make_shared<Volume>(testing::sparseBlobs(48, 3, 5));
   const core::BrickLayout l = layoutOf(*v, 3);
-  const accel::MinMaxOctree tree = accel::MinMaxOctree::build(*v, 8);
-  const accel::BrickRanges br = accel::BrickRanges::fromOctree(tree, l);
+  const accel::BrickRanges br = rangesOf(*v, l, 8);
   RenderOptions o;
   o.width = 32;
   o.height = 32;
@@ -158,8 +165,7 @@ TEST(OocPlan, IsosurfacesRequestTheNeighboursOfCrossingBricks) {
   const Camera cam = Camera::orbit(*v, 20, 20, 2.0f);  // the whole volume in view
   const core::FrameParams f = makeFrameParams(*v, cam, tf, o);
   const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
-  const accel::OpacityRangeTable rt =
-      accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march, 1.0f);
+  const accel::OpacityRangeTable rt = rangeTableOf(table, f);
   const accel::BrickNeeds needs = accel::planBrickNeeds(l, br, rt, f);
   ASSERT_GT(needs.inView, 0u);
   EXPECT_GT(needs.neighbours, 0u);
@@ -186,8 +192,7 @@ TEST(OocPlan, IsosurfacesRequestTheNeighboursOfCrossingBricks) {
 TEST(OocPlan, ATransparentTfNeedsNoBrickAndAnOpaqueOneEveryBrickInView) {
   auto v = std::make_shared<Volume>(testing::sheppLogan(33));
   const core::BrickLayout l = layoutOf(*v, 3);
-  const accel::MinMaxOctree tree = accel::MinMaxOctree::build(*v, 8);
-  const accel::BrickRanges br = accel::BrickRanges::fromOctree(tree, l);
+  const accel::BrickRanges br = rangesOf(*v, l, 8);
   RenderOptions o;
   o.width = 20;
   o.height = 20;
@@ -196,8 +201,7 @@ TEST(OocPlan, ATransparentTfNeedsNoBrickAndAnOpaqueOneEveryBrickInView) {
     const TransferFunction tf({{0, 1, 1, 1, a}, {1, 1, 1, 1, a}});
     const core::FrameParams f = makeFrameParams(*v, cam, tf, o);
     const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
-    const accel::OpacityRangeTable rt =
-        accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march, 1.0f);
+    const accel::OpacityRangeTable rt = rangeTableOf(table, f);
     const accel::BrickNeeds needs = accel::planBrickNeeds(l, br, rt, f);
     EXPECT_EQ(needs.needed.size(), a > 0 ? size_t(l.brickCount()) : 0u);
     for (uint32_t e : needs.baseEntries)
@@ -212,8 +216,7 @@ TEST(OocPlan, TheVisibilityKeyStrictlyIncreasesAlongEveryRay) {
   auto v = std::make_shared<Volume>(testing::constantBox({41, 30, 35}, VoxelType::U8, 100));
   v->spacing = {1.0f, 1.5f, 0.75f};
   const core::BrickLayout l = layoutOf(*v, 2);
-  const accel::MinMaxOctree tree = accel::MinMaxOctree::build(*v, 4);
-  const accel::BrickRanges br = accel::BrickRanges::fromOctree(tree, l);
+  const accel::BrickRanges br = rangesOf(*v, l, 4);
   const TransferFunction tf({{0, 1, 1, 1, 0.1f}, {1, 1, 1, 1, 0.1f}});
   int changes = 0;
   for (int trial = 0; trial < 24; ++trial) {
@@ -239,8 +242,7 @@ TEST(OocPlan, TheVisibilityKeyStrictlyIncreasesAlongEveryRay) {
       }
     });
     const std::vector<core::Vec4> table = bakeTransferTable(tf, o);
-    const accel::OpacityRangeTable rt =
-        accel::OpacityRangeTable::build(table.data(), int(table.size()), f.march, 1.0f);
+    const accel::OpacityRangeTable rt = rangeTableOf(table, f);
     const accel::BrickNeeds needs = accel::planBrickNeeds(l, br, rt, f);
     for (size_t i = 1; i < needs.needed.size(); ++i)
       ASSERT_LE(needs.keys[i - 1], needs.keys[i]);

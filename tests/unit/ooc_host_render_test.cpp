@@ -17,6 +17,7 @@
 #include "cpu/brick_host_renderer.h"
 #include "cpu/cpu_renderer.h"
 #include "model/frame_setup.h"
+#include "render_modes.h"
 #include "render_scene.h"
 #include "test_support.h"
 #include "volcast/error.h"
@@ -75,17 +76,8 @@ std::vector<Scene> scenesOf(const std::string& name, std::shared_ptr<Volume> v,
       {"ortho", Camera::orbit(*v, -120, 60, 1.3f, Projection::Orthographic)},
       {"axis", Camera::orbit(*v, 0, 0, 1.1f)},
       {"inside", testing::insideCamera(rng, *v)}};
-  struct ModeCase {
-    const char* name;
-    RenderMode mode;
-    bool shading;
-  };
-  const ModeCase modes[] = {{"dvr", RenderMode::Dvr, true},
-                            {"dvr-flat", RenderMode::Dvr, false},
-                            {"mip", RenderMode::Mip, false},
-                            {"iso", RenderMode::Iso, true}};
   std::vector<Scene> out;
-  for (const ModeCase& m : modes) {
+  for (const testing::ModeCase& m : testing::kFourModes) {
     for (const auto& [cn, cam] : cams) {
       Scene s = makeScene(name + "_" + m.name + "_" + cn, v, cam, tf, 46, 34);
       s.options.mode = m.mode;

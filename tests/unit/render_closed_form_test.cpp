@@ -98,10 +98,20 @@ bool identical(const Image& a, const Image& b) {
          std::memcmp(a.data(), b.data(), a.floatCount() * sizeof(float)) == 0;
 }
 
+// A CPU renderer holding a Shepp-Logan phantom of the given side.
+struct PhantomRenderer {
+  std::shared_ptr<Volume> volume;
+  std::unique_ptr<Renderer> renderer;
+};
+PhantomRenderer cpuPhantom(int side) {
+  PhantomRenderer p{std::make_shared<Volume>(testing::sheppLogan(side)),
+                    Renderer::create(Backend::Cpu)};
+  p.renderer->setVolume(p.volume);
+  return p;
+}
+
 TEST(RenderDeterminism, SameImageForAnyThreadCountInEveryMode) {
-  auto vol = std::make_shared<Volume>(testing::sheppLogan(48));
-  auto r = Renderer::create(Backend::Cpu);
-  r->setVolume(vol);
+  auto [vol, r] = cpuPhantom(48);
   const Camera cam = Camera::orbit(*vol, 35, 25);
   const TransferFunction tf = TransferFunction::preset("ct-soft-bone");
   for (RenderMode mode : {RenderMode::Dvr, RenderMode::Mip, RenderMode::Iso}) {
@@ -129,9 +139,7 @@ TEST(RenderDeterminism, SameImageForAnyThreadCountInEveryMode) {
 }
 
 TEST(RenderDeterminism, JitterIsDeterministicPerPixelAndOffByDefault) {
-  auto vol = std::make_shared<Volume>(testing::sheppLogan(40));
-  auto r = Renderer::create(Backend::Cpu);
-  r->setVolume(vol);
+  auto [vol, r] = cpuPhantom(40);
   const Camera cam = Camera::orbit(*vol, 10, 30);
   const TransferFunction tf = TransferFunction::preset("phantom");
   RenderOptions o;

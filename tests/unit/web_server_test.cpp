@@ -170,6 +170,18 @@ class WsClient {
       if (!text) return json::parse(m);
     }
   }
+  // Sends an update with seq and waits for a frame rendered for it: the session still answers.
+  json frameForUpdate(int seq) {
+    sendText(R"({"type":"update","seq":)" + std::to_string(seq) + "}");
+    return frameFor(seq);
+  }
+  // Skips frames up to one for update seq (the final one, at rest, when asked).
+  json frameFor(int seq, bool final = false) {
+    json f = nextFrame();
+    while (f["inputSeq"] != seq || (final && !f["final"].get<bool>()))
+      f = nextFrame();
+    return f;
+  }
   websocket::stream<tcp::socket>& ws() { return ws_; }
 
  private:
@@ -222,15 +234,11 @@ TEST(WebServer, HelloThenFramesForEachClientsOwnView) {
   EXPECT_EQ(hello["state"]["size"], json({24, 24}));
   a.sendText(R"({"type":"update","seq":5,"size":[32,16],"camera":{"azimuth":80}})");
   b.sendText(R"({"type":"update","seq":9,"size":[20,20]})");
-  json fa = a.nextFrame();
-  while (fa["inputSeq"] != 5 || !fa["final"].get<bool>())
-    fa = a.nextFrame();
+  const json fa = a.frameFor(5, true);
   EXPECT_EQ(fa["width"], 32);
   EXPECT_EQ(fa["height"], 16);
   EXPECT_EQ(fa["format"], "png");
-  json fb = b.nextFrame();
-  while (fb["inputSeq"] != 9 || !fb["final"].get<bool>())
-    fb = b.nextFrame();
+  const json fb = b.frameFor(9, true);
   EXPECT_EQ(fb["width"], 20);
 }
 
@@ -246,10 +254,7 @@ TEST(WebServer, BadMessagesGetAnErrorAndTheSessionGoesOn) {
   }
   c.sendBinary("\x01\x02\x03");
   EXPECT_NE(c.nextText()["message"].get<std::string>().find("binary"), std::string::npos);
-  c.sendText(R"({"type":"update","seq":77})");
-  json f = c.nextFrame();
-  while (f["inputSeq"] != 77)
-    f = c.nextFrame();
+  c.frameForUpdate(77);
 }
 
 // Issue 18: nesting deep enough to overflow a recursive parser's stack, within the size limit.
@@ -265,10 +270,7 @@ TEST(WebServer, DeeplyNestedMessagesGetAnErrorAndTheSessionGoesOn) {
     EXPECT_EQ(e["type"], "error");
     EXPECT_NE(e["message"].get<std::string>().find("nesting"), std::string::npos) << e.dump();
   }
-  c.sendText(R"({"type":"update","seq":78})");
-  json f = c.nextFrame();
-  while (f["inputSeq"] != 78)
-    f = c.nextFrame();
+  c.frameForUpdate(78);
 }
 
 TEST(WebServer, OversizedMessageClosesOnlyThatClient) {
@@ -296,10 +298,7 @@ TEST(WebServer, OversizedMessageClosesOnlyThatClient) {
     ec = garbled.read(b);
   }
   EXPECT_EQ(garbled.ws().reason().code, websocket::close_code::bad_payload);
-  other.sendText(R"({"type":"update","seq":3})");
-  json f = other.nextFrame();
-  while (f["inputSeq"] != 3)
-    f = other.nextFrame();
+  other.frameForUpdate(3);
 }
 
 TEST(WebServer, FloodIsRateLimitedThenClosed) {
@@ -373,10 +372,7 @@ TEST(WebServer, ClientsVanishingMidFrameHarmNothing) {
   }
   EXPECT_EQ(server.render().stats().clients, 0u) << "sessions of vanished clients linger";
   WsClient c(server);
-  c.sendText(R"({"type":"update","seq":4})");
-  json f = c.nextFrame();
-  while (f["inputSeq"] != 4)
-    f = c.nextFrame();
+  c.frameForUpdate(4);
 }
 
 }  // namespace
