@@ -25,6 +25,7 @@
 #include "accel/minmax_octree.h"
 #include "accel/opacity_range_table.h"
 #include "accel/worklist_builder.h"
+#include "bench_stats.h"
 #include "model/frame_setup.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
@@ -35,32 +36,17 @@
 namespace volcast {
 namespace {
 
+using bench::loadAverage;
+using bench::median;
+using bench::processCpuMs;
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-// CPU time of the whole process (all threads), in ms: rates per CPU-second stay meaningful on a
-// machine shared with other jobs, where wall time is not.
-double cpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-std::string loadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
 }
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
-}
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 struct Args {
@@ -185,9 +171,9 @@ void benchOctreeBuild(const Args& a) {
       accel::MinMaxOctree t;
       const int runs = n >= 1024 ? 3 : 5;
       for (int r = 0; r < runs; ++r) {
-        const double c0 = cpuMs();
+        const double c0 = processCpuMs();
         t = accel::MinMaxOctree::build(v, 8, threads);
-        cpu.push_back(cpuMs() - c0);
+        cpu.push_back(processCpuMs() - c0);
         ms.push_back(t.buildMs());
       }
       const double m = median(ms), c = median(cpu);
@@ -311,9 +297,9 @@ Stage1 timeStage1(const accel::MinMaxOctree& tree, const core::FrameParams& f,
   std::vector<double> wall, cpu, ms;
   Stage1 out;
   for (int r = 0; r < runs + 1; ++r) {
-    const double c0 = cpuMs();
+    const double c0 = processCpuMs();
     out.stats = builder.build(f, ranges, 0, f.tiles.tileCount(), wo, wl);
-    const double c = cpuMs() - c0;
+    const double c = processCpuMs() - c0;
     if (r == 0) continue;  // warm-up
     wall.push_back(double(out.stats.rays) / (out.stats.ms * 1e-3) / threads);
     cpu.push_back(double(out.stats.rays) / (c * 1e-3));
@@ -351,9 +337,9 @@ void benchDatasets(const Args& a) {
       std::vector<double> s1, s2, tot, cpu;
       Frame fr;
       for (int r = 0; r < a.runs + 1; ++r) {
-        const double c0 = cpuMs();
+        const double c0 = processCpuMs();
         fr.image = renderer->render(cam, d.tf, o, &fr.stats);
-        const double c = cpuMs() - c0;
+        const double c = processCpuMs() - c0;
         if (r == 0) continue;  // warm-up
         s1.push_back(fr.stats.stage1Ms);
         s2.push_back(fr.stats.stage2Ms);

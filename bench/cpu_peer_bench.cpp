@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_stats.h"
 #include "cuda/bench_args.h"
 #include "volcast/error.h"
 #include "volcast/io.h"
@@ -31,6 +32,8 @@
 namespace {
 
 using namespace volcast;
+using bench::median;
+using bench::processCpuMs;
 
 struct Args {
   std::string writeRaw, raw, png, json = "cpu_peer_bench.json", command;
@@ -53,69 +56,45 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 Args parse(int argc, char** argv) {
+  using F = bench::Flag<Args>;
+  static const std::vector<F> kFlags = {
+      {"--write-raw", [](Args& a, const char* v) { a.writeRaw = v; }},
+      {"--raw", [](Args& a, const char* v) { a.raw = v; }},
+      {"--n", [](Args& a, const char* v) { a.n = std::stoi(v); }},
+      {"--size", [](Args& a, const char* v) { a.size = std::stoi(v); }},
+      {"--reps", [](Args& a, const char* v) { a.reps = std::max(1, std::stoi(v)); }},
+      {"--warmup", [](Args& a, const char* v) { a.warmup = std::max(0, std::stoi(v)); }},
+      {"--termination", [](Args& a, const char* v) { a.termination = std::stof(v); }},
+      {"--shininess", [](Args& a, const char* v) { a.shininess = std::stof(v); }},
+      {"--iso", [](Args& a, const char* v) { a.iso = std::stof(v); }},
+      {"--steps",
+       [](Args& a, const char* v) {
+         a.steps.clear();
+         for (const std::string& s : split(v))
+           a.steps.push_back(std::stof(s));
+       }},
+      {"--threads",
+       [](Args& a, const char* v) {
+         a.threads.clear();
+         for (const std::string& s : split(v))
+           a.threads.push_back(std::stoi(s));
+       }},
+      {"--modes", [](Args& a, const char* v) { a.modes = split(v); }},
+      {"--paths", [](Args& a, const char* v) { a.paths = split(v); }},
+      {"--ess", [](Args& a, const char* v) { a.ess = split(v); }},
+      {"--view", [](Args& a, const char* v) { a.view = v; }},
+      {"--png", [](Args& a, const char* v) { a.png = v; }},
+      {"--json", [](Args& a, const char* v) { a.json = v; }}};
   Args a;
   bench::BenchArgs in(argc, argv);
   a.command = in.commandLine();
   while (in.next()) {
-    const std::string f = in.flag();
-    const std::string v = in.value();
-    if (f == "--write-raw") {
-      a.writeRaw = v;
-    } else if (f == "--raw") {
-      a.raw = v;
-    } else if (f == "--n") {
-      a.n = std::stoi(v);
-    } else if (f == "--size") {
-      a.size = std::stoi(v);
-    } else if (f == "--reps") {
-      a.reps = std::max(1, std::stoi(v));
-    } else if (f == "--warmup") {
-      a.warmup = std::max(0, std::stoi(v));
-    } else if (f == "--termination") {
-      a.termination = std::stof(v);
-    } else if (f == "--shininess") {
-      a.shininess = std::stof(v);
-    } else if (f == "--iso") {
-      a.iso = std::stof(v);
-    } else if (f == "--steps") {
-      a.steps.clear();
-      for (const std::string& s : split(v))
-        a.steps.push_back(std::stof(s));
-    } else if (f == "--threads") {
-      a.threads.clear();
-      for (const std::string& s : split(v))
-        a.threads.push_back(std::stoi(s));
-    } else if (f == "--modes") {
-      a.modes = split(v);
-    } else if (f == "--paths") {
-      a.paths = split(v);
-    } else if (f == "--ess") {
-      a.ess = split(v);
-    } else if (f == "--view") {
-      a.view = v;
-    } else if (f == "--png") {
-      a.png = v;
-    } else if (f == "--json") {
-      a.json = v;
-    } else {
-      std::fprintf(stderr, "bench_cpu_peer_bench: unknown option %s\n", f.c_str());
+    if (!bench::applyFlag(kFlags, a, in)) {
+      std::fprintf(stderr, "bench_cpu_peer_bench: unknown option %s\n", in.flag().c_str());
       std::exit(1);
     }
   }
   return a;
-}
-
-// CPU time of the process (all threads), ms: steadier than wall time on a shared machine.
-double processCpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::shared_ptr<Volume> peerVolume(const Args& a) {

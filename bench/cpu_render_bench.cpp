@@ -19,10 +19,15 @@
 #include <thread>
 #include <vector>
 
+#include "bench_stats.h"
 #include "volcast/renderer.h"
 #include "volcast_testing/procedural.h"
 
 namespace {
+
+using volcast::bench::loadAverage;
+using volcast::bench::median;
+using volcast::bench::processCpuMs;
 
 struct Args {
   int size = 512, volume = 256, reps = 7;
@@ -76,26 +81,6 @@ Args parse(int argc, char** argv) {
     }
   }
   return a;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// CPU time of the whole process (all threads), in ms.
-double processCpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
-
-std::string loadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
 }
 
 std::string isoDate() {

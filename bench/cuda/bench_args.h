@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "volcast/error.h"
 
@@ -45,6 +46,35 @@ class BenchArgs {
   std::string flag_;
 };
 
+// One row of a benchmark's flag table: a flag with a value (set(args, value)) or a switch
+// (set(args)).
+template <class Args>
+struct Flag {
+  using WithValue = void (*)(Args&, const char* value);
+  using Switch = void (*)(Args&);
+  Flag(const char* n, WithValue f) : name(n), withValue(f) {}
+  Flag(const char* n, Switch f) : name(n), toggle(f) {}
+  const char* name;
+  WithValue withValue = nullptr;
+  Switch toggle = nullptr;
+};
+
+// Applies in.flag() from the table (reading its value when it takes one); false when the table
+// has no such flag.
+template <class Args>
+bool applyFlag(const std::vector<Flag<Args>>& flags, Args& a, BenchArgs& in) {
+  for (const Flag<Args>& f : flags) {
+    if (in.flag() != f.name) continue;
+    if (f.toggle) {
+      f.toggle(a);
+    } else {
+      f.withValue(a, in.value());
+    }
+    return true;
+  }
+  return false;
+}
+
 // A benchmark's flags: setFlag(args, in) for each (in.flag(), in.value()) returns false for a
 // flag it does not know, which prints `usage` and ends the program. The command line goes into
 // args.command.
@@ -60,6 +90,13 @@ Args parseFlags(int argc, char** argv, const char* usage, SetFlag&& setFlag) {
     }
   }
   return a;
+}
+
+// The same for a table of flags.
+template <class Args>
+Args parseFlags(int argc, char** argv, const char* usage, const std::vector<Flag<Args>>& flags) {
+  return parseFlags<Args>(argc, argv, usage,
+                          [&](Args& a, BenchArgs& in) { return applyFlag(flags, a, in); });
 }
 
 // A benchmark's main: run() with the CLI's exit codes (a volcast::Error's kind, 3 for anything

@@ -66,39 +66,22 @@ constexpr const char* kUsage =
     "[--no-large-in-core] [--json PATH]\n";
 
 Args parseArgs(int argc, char** argv) {
-  return parseFlags<Args>(argc, argv, kUsage, [](Args& a, BenchArgs& in) {
-    const std::string& k = in.flag();
-    if (k == "--frames") {
-      a.frames = std::max(1, std::atoi(in.value()));
-    } else if (k == "--warmup") {
-      a.warmup = std::max(0, std::atoi(in.value()));
-    } else if (k == "--fit") {
-      a.fit = std::atoi(in.value());
-    } else if (k == "--big") {
-      a.big = std::atoi(in.value());
-    } else if (k == "--big-budget-fraction") {
-      a.bigBudgetFraction = std::atof(in.value());
-    } else if (k == "--image") {
-      a.image = std::atoi(in.value());
-    } else if (k == "--large-gib") {
-      a.largeGib = std::atof(in.value());
-    } else if (k == "--large-budget-gib") {
-      a.largeBudgetGib = std::atof(in.value());
-    } else if (k == "--large-path") {
-      a.largePath = in.value();
-    } else if (k == "--no-large") {
-      a.large = false;
-    } else if (k == "--keep-large") {
-      a.keepLarge = true;
-    } else if (k == "--no-large-in-core") {
-      a.largeInCore = false;
-    } else if (k == "--json") {
-      a.json = in.value();
-    } else {
-      return false;
-    }
-    return true;
-  });
+  using F = Flag<Args>;
+  static const std::vector<F> kFlags = {
+      {"--frames", [](Args& a, const char* v) { a.frames = std::max(1, std::atoi(v)); }},
+      {"--warmup", [](Args& a, const char* v) { a.warmup = std::max(0, std::atoi(v)); }},
+      {"--fit", [](Args& a, const char* v) { a.fit = std::atoi(v); }},
+      {"--big", [](Args& a, const char* v) { a.big = std::atoi(v); }},
+      {"--big-budget-fraction", [](Args& a, const char* v) { a.bigBudgetFraction = std::atof(v); }},
+      {"--image", [](Args& a, const char* v) { a.image = std::atoi(v); }},
+      {"--large-gib", [](Args& a, const char* v) { a.largeGib = std::atof(v); }},
+      {"--large-budget-gib", [](Args& a, const char* v) { a.largeBudgetGib = std::atof(v); }},
+      {"--large-path", [](Args& a, const char* v) { a.largePath = v; }},
+      {"--no-large", [](Args& a) { a.large = false; }},
+      {"--keep-large", [](Args& a) { a.keepLarge = true; }},
+      {"--no-large-in-core", [](Args& a) { a.largeInCore = false; }},
+      {"--json", [](Args& a, const char* v) { a.json = v; }}};
+  return parseFlags<Args>(argc, argv, kUsage, kFlags);
 }
 
 struct Series {

@@ -57,27 +57,16 @@ constexpr const char* kUsage =
     "[--frames 50] [--no-sweeps] [--no-peer] [--ncu] [--json PATH]\n";
 
 Args parseArgs(int argc, char** argv) {
-  return parseFlags<Args>(argc, argv, kUsage, [](Args& a, BenchArgs& in) {
-    const std::string& k = in.flag();
-    if (k == "--volumes") {
-      a.volumes = parseInts(in.value());
-    } else if (k == "--images") {
-      a.images = parseInts(in.value());
-    } else if (k == "--frames") {
-      a.frames = std::max(1, std::atoi(in.value()));
-    } else if (k == "--json") {
-      a.json = in.value();
-    } else if (k == "--ncu") {
-      a.ncu = true;
-    } else if (k == "--no-sweeps") {
-      a.sweeps = false;
-    } else if (k == "--no-peer") {
-      a.peer = false;
-    } else {
-      return false;
-    }
-    return true;
-  });
+  using F = Flag<Args>;
+  static const std::vector<F> kFlags = {
+      {"--volumes", [](Args& a, const char* v) { a.volumes = parseInts(v); }},
+      {"--images", [](Args& a, const char* v) { a.images = parseInts(v); }},
+      {"--frames", [](Args& a, const char* v) { a.frames = std::max(1, std::atoi(v)); }},
+      {"--json", [](Args& a, const char* v) { a.json = v; }},
+      {"--ncu", [](Args& a) { a.ncu = true; }},
+      {"--no-sweeps", [](Args& a) { a.sweeps = false; }},
+      {"--no-peer", [](Args& a) { a.peer = false; }}};
+  return parseFlags<Args>(argc, argv, kUsage, kFlags);
 }
 
 struct Config {
