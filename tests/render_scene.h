@@ -2,8 +2,10 @@
 // bricked CPU renderer's tests).
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "volcast/camera.h"
 #include "volcast/render_options.h"
@@ -19,5 +21,28 @@ struct RenderScene {
   TransferFunction tf;
   RenderOptions options;
 };
+
+// 13 views from the centre of a phantom of side n (v), turning 30 degrees a frame through a full
+// circle and looking up by rise: each sees a wedge, so a brick cache must evict and reload.
+inline std::vector<RenderScene> lookAroundFromCentre(const std::shared_ptr<Volume>& v,
+                                                     const TransferFunction& tf,
+                                                     const std::string& name, int width, int height,
+                                                     float rise) {
+  const float c = float(v->dims().x - 1) * 0.5f;
+  std::vector<RenderScene> frames;
+  for (int i = 0; i <= 12; ++i) {
+    RenderScene s;
+    s.name = name + std::to_string(i);
+    s.volume = v;
+    const float a = float(i) * 30.0f * 3.14159265f / 180.0f;
+    s.camera = Camera::lookAt({c, c, c}, {c + 10 * std::cos(a), c + 10 * std::sin(a), c + rise},
+                              {0, 0, 1}, 35.0f);
+    s.tf = tf;
+    s.options.width = width;
+    s.options.height = height;
+    frames.push_back(s);
+  }
+  return frames;
+}
 
 }  // namespace volcast::testing

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "animation_flags.h"
+#include "arg_parsing.h"
 #include "commands.h"
 #include "movie_output.h"
 #include "render_flags.h"
@@ -144,10 +145,9 @@ void addAnimateCommand(CLI::App& app, CommandAction& action) {
       ->required();
   addAnimationFlags(*cmd, args->timeline);
   addRenderFlags(*cmd, args->look);
-  cmd->add_option("--crf", args->crf,
-                  "MP4: H.264 quality, 0 (lossless) to 51 (16: frames within 40 dB of render's)")
-      ->check(CLI::Range(0, 51))
-      ->capture_default_str();
+  addRangedOption(*cmd, "--crf", args->crf,
+                  "MP4: H.264 quality, 0 (lossless) to 51 (16: frames within 40 dB of render's)", 0,
+                  51);
   cmd->add_option("--bits", args->bits, "PNG sequence: bit depth 8 (sRGB) or 16 (linear)")
       ->check(CLI::IsMember({8, 16}));
   addQuietFlag(*cmd, args->source.quiet);

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "arg_parsing.h"
 #include "bench_measure.h"
 #include "commands.h"
 #include "volcast/error.h"
@@ -523,25 +524,16 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
                   "Manifest of raw volumes: name path X Y Z type headerBytes sx sy sz [tf]");
   cmd->add_option("--experiments", args->experiments, "Comma-separated subset")
       ->capture_default_str();
-  cmd->add_option("--frames", args->frames, "Timed GPU frames per configuration")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  cmd->add_option("--cpu-frames", args->cpuFrames, "Timed CPU-backend frames")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  cmd->add_option("--warmup", args->warmup, "Untimed frames first")
-      ->check(CLI::Range(0, 100))
-      ->capture_default_str();
+  addRangedOption(*cmd, "--frames", args->frames, "Timed GPU frames per configuration", 1, 1000);
+  addRangedOption(*cmd, "--cpu-frames", args->cpuFrames, "Timed CPU-backend frames", 1, 1000);
+  addRangedOption(*cmd, "--warmup", args->warmup, "Untimed frames first", 0, 100);
   addQuietFlag(*cmd, args->quiet);
-  cmd->add_option("--image", args->image, "Image side for the per-dataset experiments")
-      ->check(CLI::Range(1, 16384))
-      ->capture_default_str();
-  cmd->add_option("--max-volume", args->maxVolume, "Largest phantom side of the volume sweep")
-      ->check(CLI::Range(64, 1024))
-      ->capture_default_str();
-  cmd->add_option("--max-screen", args->maxScreen, "Largest image side of the screen sweep")
-      ->check(CLI::Range(256, 16384))
-      ->capture_default_str();
+  addRangedOption(*cmd, "--image", args->image, "Image side for the per-dataset experiments", 1,
+                  16384);
+  addRangedOption(*cmd, "--max-volume", args->maxVolume, "Largest phantom side of the volume sweep",
+                  64, 1024);
+  addRangedOption(*cmd, "--max-screen", args->maxScreen, "Largest image side of the screen sweep",
+                  256, 16384);
   cmd->add_option("--time-limit", args->timeLimit, "Seconds; later experiments are skipped")
       ->capture_default_str();
   cmd->add_flag("--no-procedural", args->noProcedural, "Only the manifest's datasets");

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "arg_parsing.h"
 #include "commands.h"
 #include "series_source.h"
 #include "volcast/error.h"
@@ -198,9 +199,7 @@ void addInfoCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   cmd->add_option("--threshold", args->threshold,
                   "Emptiness threshold in stored units (default: min + 1% of the range)");
-  cmd->add_option("--bins", args->bins, "Histogram bins")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
+  addRangedOption(*cmd, "--bins", args->bins, "Histogram bins", 1, 256);
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
   cmd->add_flag("--formats", args->formats, "List the supported formats and exit");
   addQuietFlag(*cmd, args->source.quiet);

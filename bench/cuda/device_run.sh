@@ -4,12 +4,8 @@
 # Run from the tree's root: bash bench/cuda/device_run.sh [tests|sanitize|bench|ncu|cli ...]
 # (no arguments: all). Binaries: prebuilt/ when it runs here, else a fresh `cmake --preset gpu`.
 set -uo pipefail
-OUT=${OUT:-/tmp/out}
-mkdir -p "$OUT"
+source "$(dirname "$0")/device_env.sh"
 stages=${*:-"tests cli bench memcheck racecheck ncu"}
-export LD_LIBRARY_PATH=/usr/local/cuda/lib64:/usr/local/cuda/lib:${LD_LIBRARY_PATH:-}
-export VOLCAST_DATA_DIR=$PWD/data
-log() { echo "== $*" | tee -a "$OUT/summary.log"; }
 
 {
   date -u

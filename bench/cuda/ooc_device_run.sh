@@ -6,12 +6,8 @@
 # Environment: OOC_LARGE_GIB (size of the large on-disk volume; default: what disk and RAM allow,
 # at most 32), OOC_BENCH_ARGS (extra bench_cuda_ooc arguments).
 set -uo pipefail
-OUT=${OUT:-/tmp/out}
-mkdir -p "$OUT"
+source "$(dirname "$0")/device_env.sh"
 stages=${*:-"build tests cli bench"}
-export LD_LIBRARY_PATH=/usr/local/cuda/lib64:/usr/local/cuda/lib:${LD_LIBRARY_PATH:-}
-export VOLCAST_DATA_DIR=$PWD/data
-log() { echo "== $*" | tee -a "$OUT/summary.log"; }
 t_start=$(date +%s)
 elapsed() { echo "$(( $(date +%s) - t_start ))s"; }
 # The device tool allows 600 s per call: every stage gets at most what is left of ~580 s.

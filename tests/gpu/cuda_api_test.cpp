@@ -14,17 +14,12 @@ namespace {
 TEST(CudaMemoryCheck, RefusesWhatDoesNotFitAndNamesBothSizes) {
   // Pure arithmetic: runs without a device too.
   EXPECT_NO_THROW(cuda::requireDeviceMemory(1ull << 30, 4ull << 30, 8ull << 30, "v", "GPU"));
-  try {
-    cuda::requireDeviceMemory(6ull << 30, 4ull << 30, 8ull << 30, "big.raw (2048^3 u8)", "GPU X");
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Runtime);
-    const std::string m = e.what();
-    EXPECT_NE(m.find("big.raw"), std::string::npos) << m;
-    EXPECT_NE(m.find("6144.0 MiB"), std::string::npos) << m;
-    EXPECT_NE(m.find("4096.0 MiB free"), std::string::npos) << m;
-    EXPECT_NE(m.find("GPU X"), std::string::npos) << m;
-  }
+  gputest::expectErrorNamingAll(
+      [] {
+        cuda::requireDeviceMemory(6ull << 30, 4ull << 30, 8ull << 30, "big.raw (2048^3 u8)",
+                                  "GPU X");
+      },
+      ErrorKind::Runtime, {"big.raw", "6144.0 MiB", "4096.0 MiB free", "GPU X"});
   // The reserve counts: exactly the free size does not fit.
   EXPECT_THROW(cuda::requireDeviceMemory(4ull << 30, 4ull << 30, 8ull << 30, "v", "GPU"), Error);
 }
@@ -83,16 +78,9 @@ TEST(CudaBackend, VolumeLargerThanTheCardFailsBeforeCopying) {
       Volume::wrap({16384, 8192, 2048}, VoxelType::U8, bytes, bytes.get()));
   v->source = "huge.raw";
   auto r = Renderer::create(Backend::Cuda);
-  try {
-    r->setVolume(v);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Runtime);
-    const std::string m = e.what();
-    EXPECT_NE(m.find("huge.raw"), std::string::npos) << m;
-    EXPECT_NE(m.find("free"), std::string::npos) << m;
-    std::printf("message: %s\n", m.c_str());
-  }
+  const std::string m = gputest::expectErrorNamingAll([&] { r->setVolume(v); }, ErrorKind::Runtime,
+                                                      {"huge.raw", "free"});
+  std::printf("message: %s\n", m.c_str());
 }
 
 TEST(CudaBackend, DimsOverTheTextureLimitFailClearly) {

@@ -11,10 +11,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "api/cuda_device.h"
@@ -91,17 +93,26 @@ inline Volume loadCarotidScalars(const std::string& path) {
 
 using Scene = testing::RenderScene;
 
-// f() must throw volcast::Error of `kind` with a message that names `text`.
+// f() must throw volcast::Error of `kind` with a message that names each of `texts`; returns the
+// message ("" when nothing was thrown).
 template <class F>
-void expectErrorNaming(F&& f, ErrorKind kind, const std::string& text) {
+std::string expectErrorNamingAll(F&& f, ErrorKind kind, std::initializer_list<const char*> texts) {
   try {
     f();
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), kind);
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    return;
+    const std::string m = e.what();
+    for (const char* text : texts)
+      EXPECT_NE(m.find(text), std::string::npos) << m;
+    return m;
   }
-  ADD_FAILURE() << "expected an error naming " << text;
+  ADD_FAILURE() << "expected an error naming " << *texts.begin();
+  return "";
+}
+
+template <class F>
+void expectErrorNaming(F&& f, ErrorKind kind, const std::string& text) {
+  expectErrorNamingAll(std::forward<F>(f), kind, {text.c_str()});
 }
 
 // Cameras: outside (perspective), oblique orthographic, axis-aligned (rays parallel to faces),

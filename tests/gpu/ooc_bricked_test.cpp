@@ -209,20 +209,8 @@ TEST(OocGpu, AMovingCameraEvictsAndReloadsBricks) {
   VOLCAST_REQUIRE_GPU();
   auto v = std::make_shared<Volume>(testing::sheppLogan(128));
   const TransferFunction tf = TransferFunction::preset("ct-soft-bone");
-  std::vector<Scene> frames;
-  for (int i = 0; i <= 12; ++i) {
-    Scene s;
-    s.name = "orbit-from-inside/" + std::to_string(i);
-    s.volume = v;
-    const float a = float(i) * 30.0f * 3.14159265f / 180.0f;
-    s.camera = Camera::lookAt({63.5f, 63.5f, 63.5f},
-                              {63.5f + 10 * std::cos(a), 63.5f + 10 * std::sin(a), 66.0f},
-                              {0, 0, 1}, 35.0f);
-    s.tf = tf;
-    s.options.width = 120;
-    s.options.height = 90;
-    frames.push_back(s);
-  }
+  const std::vector<Scene> frames =
+      testing::lookAroundFromCentre(v, tf, "orbit-from-inside/", 120, 90, 2.5f);
   // Size the pool for the largest frame: each view fits, the whole volume does not.
   uint32_t most = 0, total = 0;
   {

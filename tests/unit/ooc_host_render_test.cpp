@@ -211,22 +211,9 @@ TEST(OocHostRender, ALinearRampAcrossBrickBordersRendersWithoutASeam) {
 TEST(OocHostRender, AMovingCameraEvictsAndReloadsBricksAndStaysExact) {
   auto v = std::make_shared<Volume>(testing::sheppLogan(48));
   const TransferFunction tf = TransferFunction::preset("phantom");
-  std::vector<Scene> frames;
-  for (int i = 0; i <= 12; ++i) {
-    Scene s;
-    s.name = "orbit" + std::to_string(i);
-    s.volume = v;
-    // From the centre, looking around: each view sees a wedge of the volume.
-    const float a = float(i) * 30.0f * 3.14159265f / 180.0f;
-    s.camera = Camera::lookAt({23.5f, 23.5f, 23.5f},
-                              {23.5f + 10 * std::cos(a), 23.5f + 10 * std::sin(a), 25.0f},
-                              {0, 0, 1}, 35.0f);
-    s.tf = tf;
-    s.options.width = 40;
-    s.options.height = 32;
+  std::vector<Scene> frames = testing::lookAroundFromCentre(v, tf, "orbit", 40, 32, 1.5f);
+  for (Scene& s : frames)
     s.options.shading = false;
-    frames.push_back(s);
-  }
   // The largest frame's need fits; the whole volume does not.
   uint32_t most = 0;
   {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "arg_parsing.h"
 #include "commands.h"
 #include "series_source.h"
 #include "server/http_server.h"
@@ -99,9 +100,7 @@ void addServeCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--host", args->host,
                   "Address to listen on (default loopback only; 0.0.0.0 exposes it to the network)")
       ->capture_default_str();
-  cmd->add_option("--port", args->port, "TCP port (0 = any free port)")
-      ->check(CLI::Range(0, 65535))
-      ->capture_default_str();
+  addRangedOption(*cmd, "--port", args->port, "TCP port (0 = any free port)", 0, 65535);
   cmd->add_option("--backend", args->backend, "cpu | cuda | auto")->capture_default_str();
   cmd->add_option("--threads", args->threads, "CPU threads (0 = all)")->capture_default_str();
   cmd->add_option("--ess", args->ess,
@@ -109,23 +108,15 @@ void addServeCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   cmd->add_option("--tf", args->tf, "Initial transfer function: a preset or a JSON file")
       ->capture_default_str();
-  cmd->add_option("--step", args->step, "Initial sample distance in voxels")
-      ->check(CLI::Range(0.1, 8.0))
-      ->capture_default_str();
-  cmd->add_option("--max-side", args->maxSide, "Largest image width or height a client may ask")
-      ->check(CLI::Range(16, 4096))
-      ->capture_default_str();
-  cmd->add_option("--max-clients", args->maxClients, "Viewers connected at once")
-      ->check(CLI::Range(1, 1024))
-      ->capture_default_str();
-  cmd->add_option("--interactive-ms", args->interactiveMs,
-                  "Render budget of a frame while the view moves (sets the coarse scale)")
-      ->check(CLI::Range(1.0, 10000.0))
-      ->capture_default_str();
-  cmd->add_option("--refine-ms", args->refineMs,
-                  "Quiet time after the last input before the full-quality frame")
-      ->check(CLI::Range(0.0, 10000.0))
-      ->capture_default_str();
+  addRangedOption(*cmd, "--step", args->step, "Initial sample distance in voxels", 0.1, 8.0);
+  addRangedOption(*cmd, "--max-side", args->maxSide,
+                  "Largest image width or height a client may ask", 16, 4096);
+  addRangedOption(*cmd, "--max-clients", args->maxClients, "Viewers connected at once", 1, 1024);
+  addRangedOption(*cmd, "--interactive-ms", args->interactiveMs,
+                  "Render budget of a frame while the view moves (sets the coarse scale)", 1.0,
+                  10000.0);
+  addRangedOption(*cmd, "--refine-ms", args->refineMs,
+                  "Quiet time after the last input before the full-quality frame", 0.0, 10000.0);
   cmd->add_flag("--quiet", args->quiet, "No line per connecting or leaving viewer");
   cmd->callback([&action, args] { action = [args] { return runServe(*args); }; });
 }
