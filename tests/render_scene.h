@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "volcast/camera.h"
@@ -22,6 +23,14 @@ struct RenderScene {
   RenderOptions options;
 };
 
+inline RenderScene makeScene(std::string name, std::shared_ptr<Volume> volume, const Camera& camera,
+                             const TransferFunction& tf, int width, int height) {
+  RenderScene s{std::move(name), std::move(volume), camera, tf, {}};
+  s.options.width = width;
+  s.options.height = height;
+  return s;
+}
+
 // 13 views from the centre of a phantom of side n (v), turning 30 degrees a frame through a full
 // circle and looking up by rise: each sees a wedge, so a brick cache must evict and reload.
 inline std::vector<RenderScene> lookAroundFromCentre(const std::shared_ptr<Volume>& v,
@@ -31,16 +40,10 @@ inline std::vector<RenderScene> lookAroundFromCentre(const std::shared_ptr<Volum
   const float c = float(v->dims().x - 1) * 0.5f;
   std::vector<RenderScene> frames;
   for (int i = 0; i <= 12; ++i) {
-    RenderScene s;
-    s.name = name + std::to_string(i);
-    s.volume = v;
     const float a = float(i) * 30.0f * 3.14159265f / 180.0f;
-    s.camera = Camera::lookAt({c, c, c}, {c + 10 * std::cos(a), c + 10 * std::sin(a), c + rise},
-                              {0, 0, 1}, 35.0f);
-    s.tf = tf;
-    s.options.width = width;
-    s.options.height = height;
-    frames.push_back(s);
+    const Camera look = Camera::lookAt(
+        {c, c, c}, {c + 10 * std::cos(a), c + 10 * std::sin(a), c + rise}, {0, 0, 1}, 35.0f);
+    frames.push_back(makeScene(name + std::to_string(i), v, look, tf, width, height));
   }
   return frames;
 }

@@ -34,4 +34,14 @@ struct LoadContext {
   std::shared_ptr<MappedFile> openDetached(const std::string& name, const std::string& field) const;
 };
 
+// The bytes of all the parts' files (anything with a MappedFile `file`): one progress bar
+// spans a header's detached data files.
+template <class Parts>
+uint64_t filesSize(const Parts& parts) {
+  uint64_t total = 0;
+  for (const auto& p : parts)
+    total += p.file->size();
+  return total;
+}
+
 }  // namespace volcast::io

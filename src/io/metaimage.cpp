@@ -309,10 +309,7 @@ Volume readMetaImage(const std::shared_ptr<MappedFile>& f, const LoadContext& ct
     }
   }
   VolumeBuilder b(spec, ctx);
-  uint64_t total = 0;
-  for (const auto& p : parts)
-    total += p.file->size();
-  Progress progress = ctx.progress(total);
+  Progress progress = ctx.progress(filesSize(parts));
   uint64_t base = 0;
   for (const auto& p : parts) {
     const auto data = p.file->bytes().subspan(std::min(p.offset, p.file->size()));

@@ -539,10 +539,7 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     if (auto v = tryWrapMapped(spec, parts[0].file, parts[0].offset, ctx)) return std::move(*v);
   }
   VolumeBuilder builder(spec, ctx);
-  uint64_t progressTotal = 0;
-  for (const auto& part : parts)
-    progressTotal += part.file->size();
-  Progress progress = ctx.progress(progressTotal);
+  Progress progress = ctx.progress(filesSize(parts));
   uint64_t progressBase = 0;
   for (const auto& part : parts) {
     const auto data = part.file->bytes().subspan(part.offset);

@@ -49,12 +49,8 @@ TEST(CudaBackend, CreateReportsCudaAndTheCard) {
 TEST(CudaBackend, SampleCountMatchesTheCpu) {
   VOLCAST_REQUIRE_GPU();
   auto v = std::make_shared<Volume>(testing::sheppLogan(40));
-  gputest::Scene s;
-  s.volume = v;
-  s.camera = Camera::orbit(*v, 45, 30);
-  s.tf = TransferFunction::preset("ct-soft-bone");
-  s.options.width = 50;
-  s.options.height = 40;
+  gputest::Scene s = testing::makeScene("", v, Camera::orbit(*v, 45, 30),
+                                        TransferFunction::preset("ct-soft-bone"), 50, 40);
   s.options.mode = RenderMode::Mip;  // no termination: the count depends on geometry only
   const core::FrameParams f = makeFrameParams(*v, s.camera, s.tf, s.options);
   const auto table = bakeTransferTable(s.tf, s.options);
@@ -111,12 +107,8 @@ TEST(CudaBackend, EveryPixelIsWrittenAndRendersRepeatBitForBit) {
   VOLCAST_REQUIRE_GPU();
   auto v = std::make_shared<Volume>(
       testing::randomVolume({23, 31, 17}, VoxelType::U8, volcast::testing::testSeed()));
-  gputest::Scene s;
-  s.volume = v;
-  s.camera = Camera::orbit(*v, 10, 70);
-  s.tf = TransferFunction::preset("grayscale");
-  s.options.width = 131;
-  s.options.height = 29;
+  gputest::Scene s = testing::makeScene("", v, Camera::orbit(*v, 10, 70),
+                                        TransferFunction::preset("grayscale"), 131, 29);
   s.options.background = {0.1f, 0.2f, 0.3f, 0.5f};
   cuda::KernelOptions k;
   k.poisonImage = true;  // NaN in every channel before the launch

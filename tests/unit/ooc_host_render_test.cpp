@@ -28,14 +28,7 @@ namespace volcast {
 namespace {
 
 using Scene = testing::RenderScene;
-
-Scene makeScene(std::string name, std::shared_ptr<Volume> volume, const Camera& camera,
-                const TransferFunction& tf, int width, int height) {
-  Scene s{std::move(name), std::move(volume), camera, tf, {}};
-  s.options.width = width;
-  s.options.height = height;
-  return s;
-}
+using testing::makeScene;
 
 Image renderInCore(const Scene& s, const core::WorklistView* wl = nullptr) {
   const core::FrameParams f = makeFrameParams(*s.volume, s.camera, s.tf, s.options);
