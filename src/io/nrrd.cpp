@@ -449,8 +449,7 @@ struct DataPart {
 
 Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   const auto bytes = f->bytes();
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  const NrrdHeader h = parseNrrdHeader(text, ctx.path);
+  const NrrdHeader h = parseNrrdHeader(asText(bytes), ctx.path);
   const NrrdLayout layout = layoutOf(h, ctx.path);
   if (layout.steps > 1) {
     // From a file, loadVolume reads one step (time_steps.h); memory input stays 3-D.
@@ -540,10 +539,7 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     if (auto v = tryWrapMapped(spec, parts[0].file, parts[0].offset, ctx)) return std::move(*v);
   }
   VolumeBuilder builder(spec, ctx);
-  uint64_t progressTotal = 0;
-  for (const auto& part : parts)
-    progressTotal += part.file->size();
-  Progress progress = ctx.progress(progressTotal);
+  Progress progress = ctx.progress(filesSize(parts));
   uint64_t progressBase = 0;
   for (const auto& part : parts) {
     const auto data = part.file->bytes().subspan(part.offset);
@@ -608,14 +604,9 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
 
 std::optional<TimeStepLayout> probeNrrdSteps(std::span<const std::byte> header, uint64_t fileSize,
                                              const LoadContext& ctx) {
-  const std::string_view text(reinterpret_cast<const char*>(header.data()), header.size());
-  NrrdHeader h;
-  try {
-    h = parseNrrdHeader(text, ctx.path);
-  } catch (const Error&) {
-    if (header.size() < fileSize) return std::nullopt;  // a header beyond the prefix: the reader's
-    throw;
-  }
+  const auto parsed = parseHeaderPrefix(header, fileSize, ctx.path, parseNrrdHeader);
+  if (!parsed) return std::nullopt;
+  const NrrdHeader& h = *parsed;
   const NrrdLayout layout = layoutOf(h, ctx.path);
   if (layout.steps <= 1) return std::nullopt;
   if (!layout.note.empty()) ctx.note(layout.note);

@@ -14,17 +14,12 @@ namespace {
 TEST(CudaMemoryCheck, RefusesWhatDoesNotFitAndNamesBothSizes) {
   // Pure arithmetic: runs without a device too.
   EXPECT_NO_THROW(cuda::requireDeviceMemory(1ull << 30, 4ull << 30, 8ull << 30, "v", "GPU"));
-  try {
-    cuda::requireDeviceMemory(6ull << 30, 4ull << 30, 8ull << 30, "big.raw (2048^3 u8)", "GPU X");
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Runtime);
-    const std::string m = e.what();
-    EXPECT_NE(m.find("big.raw"), std::string::npos) << m;
-    EXPECT_NE(m.find("6144.0 MiB"), std::string::npos) << m;
-    EXPECT_NE(m.find("4096.0 MiB free"), std::string::npos) << m;
-    EXPECT_NE(m.find("GPU X"), std::string::npos) << m;
-  }
+  gputest::expectErrorNamingAll(
+      [] {
+        cuda::requireDeviceMemory(6ull << 30, 4ull << 30, 8ull << 30, "big.raw (2048^3 u8)",
+                                  "GPU X");
+      },
+      ErrorKind::Runtime, {"big.raw", "6144.0 MiB", "4096.0 MiB free", "GPU X"});
   // The reserve counts: exactly the free size does not fit.
   EXPECT_THROW(cuda::requireDeviceMemory(4ull << 30, 4ull << 30, 8ull << 30, "v", "GPU"), Error);
 }
@@ -54,12 +49,8 @@ TEST(CudaBackend, CreateReportsCudaAndTheCard) {
 TEST(CudaBackend, SampleCountMatchesTheCpu) {
   VOLCAST_REQUIRE_GPU();
   auto v = std::make_shared<Volume>(testing::sheppLogan(40));
-  gputest::Scene s;
-  s.volume = v;
-  s.camera = Camera::orbit(*v, 45, 30);
-  s.tf = TransferFunction::preset("ct-soft-bone");
-  s.options.width = 50;
-  s.options.height = 40;
+  gputest::Scene s = testing::makeScene("", v, Camera::orbit(*v, 45, 30),
+                                        TransferFunction::preset("ct-soft-bone"), 50, 40);
   s.options.mode = RenderMode::Mip;  // no termination: the count depends on geometry only
   const core::FrameParams f = makeFrameParams(*v, s.camera, s.tf, s.options);
   const auto table = bakeTransferTable(s.tf, s.options);
@@ -83,16 +74,9 @@ TEST(CudaBackend, VolumeLargerThanTheCardFailsBeforeCopying) {
       Volume::wrap({16384, 8192, 2048}, VoxelType::U8, bytes, bytes.get()));
   v->source = "huge.raw";
   auto r = Renderer::create(Backend::Cuda);
-  try {
-    r->setVolume(v);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Runtime);
-    const std::string m = e.what();
-    EXPECT_NE(m.find("huge.raw"), std::string::npos) << m;
-    EXPECT_NE(m.find("free"), std::string::npos) << m;
-    std::printf("message: %s\n", m.c_str());
-  }
+  const std::string m = gputest::expectErrorNamingAll([&] { r->setVolume(v); }, ErrorKind::Runtime,
+                                                      {"huge.raw", "free"});
+  std::printf("message: %s\n", m.c_str());
 }
 
 TEST(CudaBackend, DimsOverTheTextureLimitFailClearly) {
@@ -123,12 +107,8 @@ TEST(CudaBackend, EveryPixelIsWrittenAndRendersRepeatBitForBit) {
   VOLCAST_REQUIRE_GPU();
   auto v = std::make_shared<Volume>(
       testing::randomVolume({23, 31, 17}, VoxelType::U8, volcast::testing::testSeed()));
-  gputest::Scene s;
-  s.volume = v;
-  s.camera = Camera::orbit(*v, 10, 70);
-  s.tf = TransferFunction::preset("grayscale");
-  s.options.width = 131;
-  s.options.height = 29;
+  gputest::Scene s = testing::makeScene("", v, Camera::orbit(*v, 10, 70),
+                                        TransferFunction::preset("grayscale"), 131, 29);
   s.options.background = {0.1f, 0.2f, 0.3f, 0.5f};
   cuda::KernelOptions k;
   k.poisonImage = true;  // NaN in every channel before the launch

@@ -17,6 +17,7 @@
 #include "cpu/brick_host_renderer.h"
 #include "cpu/cpu_renderer.h"
 #include "model/frame_setup.h"
+#include "render_modes.h"
 #include "render_scene.h"
 #include "test_support.h"
 #include "volcast/error.h"
@@ -27,14 +28,7 @@ namespace volcast {
 namespace {
 
 using Scene = testing::RenderScene;
-
-Scene makeScene(std::string name, std::shared_ptr<Volume> volume, const Camera& camera,
-                const TransferFunction& tf, int width, int height) {
-  Scene s{std::move(name), std::move(volume), camera, tf, {}};
-  s.options.width = width;
-  s.options.height = height;
-  return s;
-}
+using testing::makeScene;
 
 Image renderInCore(const Scene& s, const core::WorklistView* wl = nullptr) {
   const core::FrameParams f = makeFrameParams(*s.volume, s.camera, s.tf, s.options);
@@ -75,17 +69,8 @@ std::vector<Scene> scenesOf(const std::string& name, std::shared_ptr<Volume> v,
       {"ortho", Camera::orbit(*v, -120, 60, 1.3f, Projection::Orthographic)},
       {"axis", Camera::orbit(*v, 0, 0, 1.1f)},
       {"inside", testing::insideCamera(rng, *v)}};
-  struct ModeCase {
-    const char* name;
-    RenderMode mode;
-    bool shading;
-  };
-  const ModeCase modes[] = {{"dvr", RenderMode::Dvr, true},
-                            {"dvr-flat", RenderMode::Dvr, false},
-                            {"mip", RenderMode::Mip, false},
-                            {"iso", RenderMode::Iso, true}};
   std::vector<Scene> out;
-  for (const ModeCase& m : modes) {
+  for (const testing::ModeCase& m : testing::kFourModes) {
     for (const auto& [cn, cam] : cams) {
       Scene s = makeScene(name + "_" + m.name + "_" + cn, v, cam, tf, 46, 34);
       s.options.mode = m.mode;
@@ -219,22 +204,9 @@ TEST(OocHostRender, ALinearRampAcrossBrickBordersRendersWithoutASeam) {
 TEST(OocHostRender, AMovingCameraEvictsAndReloadsBricksAndStaysExact) {
   auto v = std::make_shared<Volume>(testing::sheppLogan(48));
   const TransferFunction tf = TransferFunction::preset("phantom");
-  std::vector<Scene> frames;
-  for (int i = 0; i <= 12; ++i) {
-    Scene s;
-    s.name = "orbit" + std::to_string(i);
-    s.volume = v;
-    // From the centre, looking around: each view sees a wedge of the volume.
-    const float a = float(i) * 30.0f * 3.14159265f / 180.0f;
-    s.camera = Camera::lookAt({23.5f, 23.5f, 23.5f},
-                              {23.5f + 10 * std::cos(a), 23.5f + 10 * std::sin(a), 25.0f},
-                              {0, 0, 1}, 35.0f);
-    s.tf = tf;
-    s.options.width = 40;
-    s.options.height = 32;
+  std::vector<Scene> frames = testing::lookAroundFromCentre(v, tf, "orbit", 40, 32, 1.5f);
+  for (Scene& s : frames)
     s.options.shading = false;
-    frames.push_back(s);
-  }
   // The largest frame's need fits; the whole volume does not.
   uint32_t most = 0;
   {
