@@ -8,7 +8,7 @@
 # (TARGETS="nrrd vdb" SHARD=a ... runs a subset into fuzz-summary-a.md.)
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../../.."
-out=bench/results/2026-12-16-hardening
+out="${OUT:-bench/results/2026-12-16-hardening}"  # a later campaign: OUT=its results folder
 runs="${RUNS:-1000000}"
 seconds="${MAX_SECONDS:-1800}"
 bin="${FUZZ_BIN:-build/fuzz}"
