@@ -206,6 +206,9 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   int kReady = INT_MIN;
   Cell cReady{};
   CellRows rReady{};
+  // Keep these two shapes: `r = ready ? rReady : readCellNow(c)` and readAhead's out-parameter
+  // read into rReady. Writing readCell as a function returning CellRows, or the choice as an
+  // if/else, measured 2-4 % slower in DVR (NOTES.md, 15).
   auto readCellNow = [&](const Cell& at) {
     CellRows rows;
     readCell<L, kQuads>(in, at, rows);
