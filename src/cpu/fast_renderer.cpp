@@ -15,24 +15,10 @@
 #include <mutex>
 
 #include "volcast/error.h"
-#include "volcast/voxel_visit.h"
 
 namespace volcast::cpu {
 
 namespace {
-
-// The scalar end of a lane that crossed the iso value: the hit refined and shaded on the
-// reference sampler (core::isoHit), then core::finishRay, as core::renderPixelFromSegments ends.
-template <class Sampler>
-core::Vec4 isoLane(const Sampler& s, const core::TableClassifier& classify,
-                   const core::FrameParams& f, const PacketRays& r, const PacketState& st, int j) {
-  core::RayState ray;
-  const core::Ray idx{core::make3(r.ox[j], r.oy[j], r.oz[j]),
-                      core::make3(r.dx[j], r.dy[j], r.dz[j])};
-  core::isoHit(s, classify, f.march, idx, core::make3(r.ex[j], r.ey[j], r.ez[j]), st.ta[j],
-               st.va[j], st.tb[j], ray);
-  return core::finishRay(classify, f.march, ray, f.background);
-}
 
 // Data-parallel rendering: each lane's interval cut to the part's share of the whole volume's
 // lattice (core::setupPixelRay does the same for the reference path; the lanes' world rays are
@@ -55,17 +41,10 @@ struct TileCounts {
 };
 
 // One frame's tiles, each rendered packet by packet: rays set up, marched, pixels written.
-template <class T>
 class TileRenderer {
  public:
   TileRenderer(const FastFrame& ff, const MarchInputs& in, float* rgba)
-      : f_(*ff.frame),
-        in_(in),
-        rgba_(rgba),
-        sampler_{ff.volume->as<T>(), f_.dims, sampleScale(ff.volume->type())},
-        classify_{ff.table, ff.tableSize},
-        kernel_(packetKernel()),
-        wl_(ff.worklist) {}
+      : f_(*ff.frame), in_(in), rgba_(rgba), kernel_(packetKernel()), wl_(ff.worklist) {}
 
   void render(int tile, TileCounts& counts) const {
     const core::TileGeometry& g = f_.tiles;
@@ -105,15 +84,6 @@ class TileRenderer {
                       sizeof(float) * 4 * size_t(run));
           j += run;
         }
-        for (int j = 0; j < m; ++j) {
-          if (!st.crossed[j]) continue;
-          const core::Vec4 c = isoLane(sampler_, classify_, f_, rays, st, j);
-          float* out = rgba_ + (size_t(py[j]) * g.imageWidth + px[j]) * 4;
-          out[0] = c.x;
-          out[1] = c.y;
-          out[2] = c.z;
-          out[3] = c.w;
-        }
       }
     }
   }
@@ -122,8 +92,6 @@ class TileRenderer {
   const core::FrameParams& f_;
   const MarchInputs& in_;
   float* rgba_;
-  core::DenseGrid<T> sampler_;
-  core::TableClassifier classify_;
   const PacketKernel& kernel_;
   const core::WorklistView* wl_;
   core::RaySegment whole_{0.0f, 3.0e38f};  // no lists: each ray's whole box interval
@@ -167,10 +135,9 @@ TileCounts forTiles(const R& r, int tiles, int threads, int& used) {
   return total;
 }
 
-template <class T>
 CpuFrameResult renderTiles(const FastFrame& ff, const MarchInputs& in, float* rgba) {
   const core::TileGeometry& g = ff.frame->tiles;
-  const TileRenderer<T> r(ff, in, rgba);
+  const TileRenderer r(ff, in, rgba);
   const int threads = ff.threads > 0 ? ff.threads : omp_get_num_procs();
   int used = 1;
   const TileCounts c = forTiles(r, g.tileCount(), threads, used);
@@ -244,8 +211,7 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
     }
     in.skipShift = ff.skip->shift;
   }
-  return visitVoxelType(pv.type(),
-                        [&](auto tag) { return renderTiles<decltype(tag)>(ff, in, rgba); });
+  return renderTiles(ff, in, rgba);
 }
 
 }  // namespace volcast::cpu

@@ -26,15 +26,11 @@ struct alignas(64) PacketRays {
   alignas(64) int32_t live[kMaxLanes];
 };
 
-// What the march leaves per lane: the pixel (core::finishRay over the background), except for a
-// lane that crossed the iso value, whose hit the driver refines and shades (core::isoHit).
+// What the march leaves per lane: the pixel (core::finishRay over the background).
 struct alignas(64) PacketState {
   alignas(64) float rgba[4 * kMaxLanes];  // interleaved, lane by lane
   int64_t samples = 0;                    // over the lanes
   int64_t skipped = 0;                    // samples the skip grid proved could not matter
-  // Iso: the lane crossed the iso value between lattice samples ta (value va) and tb.
-  alignas(64) int32_t crossed[kMaxLanes];
-  alignas(64) float ta[kMaxLanes], va[kMaxLanes], tb[kMaxLanes];
   int32_t steps = 0;  // sampling steps of the packet (each takes up to `lanes` samples)
 };
 

@@ -175,6 +175,32 @@ HWY_INLINE void prefetchAhead(const MarchInputs& in, const Lanes& l, VF t, VF ah
   }
 }
 
+// core::isoHit for every lane that crossed the iso value between ta (value va) and tb, all at
+// once: the same bisection (core::refineCrossing), the TF at the iso value made opaque, shaded at
+// the refined point. The reference's operations in its order, so the hit is its bit for bit.
+// Other lanes read clamped cells and are discarded by the caller.
+template <class L>
+HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb) {
+  const DF df;
+  const VF iso = hn::Set(df, in.march.isoValue), half = hn::Set(df, 0.5f);
+  const MF aBelow = hn::Lt(va, iso);
+  CellRows r;
+  for (int i = 0; i < in.march.bisectionSteps; ++i) {
+    const VF tm = hn::Mul(half, hn::Add(ta, tb));
+    readCell<L, false>(in, cellAtTime(in, l, tm), r);
+    const MF sameSide = hn::Not(hn::Xor(hn::Lt(r.value, iso), aBelow));
+    ta = hn::IfThenElse(sameSide, tm, ta);
+    tb = hn::IfThenElse(sameSide, tb, tm);
+  }
+  const TableAt at = tableAt(in, iso);
+  V3 rgb{lerpEntries(tableEntries(in, at, 0), at.f), lerpEntries(tableEntries(in, at, 1), at.f),
+         lerpEntries(tableEntries(in, at, 2), at.f)};
+  if (!in.march.shading.enabled) return rgb;
+  const Cell c = cellAtTime(in, l, hn::Mul(half, hn::Add(ta, tb)));
+  readCell<L, true>(in, c, r);
+  return blinnPhong(in, rgb, hn::Set(df, 1.0f), gradient<L>(in, c, r), l.toEye, l.toLight, l.half);
+}
+
 template <class L, int kKind>
 HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
                             const core::RaySegment* segs, int count, PacketState& out) {
@@ -342,6 +368,13 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
     ab = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 2), at.f));
     aa = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 3), at.f));
   }
+  if (kKind == kIso && !hn::AllFalse(df, crossed)) {
+    const V3 hit = isoHits<L>(in, l, crossTa, crossVa, crossTb);
+    ar = hn::IfThenElse(crossed, hit.x, ar);
+    ag = hn::IfThenElse(crossed, hit.y, ag);
+    ab = hn::IfThenElse(crossed, hit.z, ab);
+    aa = hn::IfThenElse(crossed, one, aa);
+  }
   const core::Vec4 bg = in.background;  // core::overBackground
   const VF w = hn::Sub(one, aa);
   hn::StoreInterleaved4(hn::Add(ar, hn::Mul(w, hn::Set(df, bg.x))),
@@ -350,10 +383,6 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
                         hn::Add(aa, hn::Mul(w, hn::Set(df, bg.w))), df, out.rgba);
   out.samples = samples;
   out.skipped = skipped;
-  hn::Store(hn::IfThenElseZero(toI(crossed), hn::Set(di, 1)), di, out.crossed);
-  hn::Store(crossTa, df, out.ta);
-  hn::Store(crossVa, df, out.va);
-  hn::Store(crossTb, df, out.tb);
 }
 
 template <class L>
