@@ -26,11 +26,19 @@ else
   echo "device_all_prep: no $cli_build (cmake --preset device): the pack has no CLI" >&2
 fi
 g++ -O2 -std=c++20 -Wall -Wextra -Werror bench/parity/png_psnr.cpp -lpng -o "$R/pack/bin/png_psnr"
+# issue 15's strong scaling on the 16 cores: bench_mpi when the build has MPI. OpenMPI itself
+# (libmpi and its runtime, mpirun) is the GPU machine's own (DEVICE.md: "OpenMPI libs"); only
+# IceT travels. The run script skips the step where that machine has no mpirun.
+if [ -x "$build/bin/bench_mpi" ]; then
+  cp "$build/bin/bench_mpi" "$R/pack/bin/"
+fi
 strip "$R"/pack/bin/*
-# glibc, libstdc++ and libgcc come from the GPU machine (newer there); everything else travels.
+# glibc, libstdc++ and libgcc come from the GPU machine (newer there); everything else travels,
+# but OpenMPI's runtime, which must match that machine's mpirun.
+mpi_runtime='libmpi\.so|libopen-rte|libopen-pal|libhwloc|libevent|libpmix|libudev|libfabric|libucx|libuc[mpst]'
 for b in "$R"/pack/bin/*; do ldd "$b"; done | awk '{print $3}' | sort -u |
   grep -v -E 'libc\.so|libm\.so|libpthread|libdl|ld-linux|libstdc|libgcc_s|librt|^$' |
-  xargs -I{} cp -L {} "$R/pack/lib/"
+  grep -v -E "$mpi_runtime" | xargs -I{} cp -L {} "$R/pack/lib/"
 # every dataset (32 MB, inside the xz pack: its raw volumes shrink): the GPU tests, the CPU/CUDA
 # parity of bench/parity and `volcast bench`
 cp -r "$data" "$R/pack/data" && chmod -R u+w "$R/pack/data"

@@ -13,10 +13,11 @@
 # Prepare on the workstation with bench/device_all_prep.sh; there: bash bench/device_all_run.sh [BUDGET]
 set -u
 BUDGET=${1:-560}
-STEPS=${STEPS:-tests parity render bench ooc latency cpu ncu}
+STEPS=${STEPS:-tests parity render bench ooc latency cpu mpi ncu}
 OUT=${OUT:-/tmp/out}
 RES=/tmp/res
 R=$PWD/.devtree/run
+REPO=$PWD # the repository root (steps run in /tmp)
 D=/tmp/vc/data # the datasets, unpacked from the pack
 B=/tmp/vc/bin
 mkdir -p "$OUT" "$RES" /tmp/vc
@@ -118,6 +119,16 @@ step_cpu() { # 5b. the CPU fast path on the machine's cores (issue 12: scaling o
   tail -14 "$RES/cpu_scaling.log" >>"$RES/summary.log"
 }
 
+step_mpi() { # 5c. data-parallel CPU rendering, 1..16 ranks on a 1024^3 volume (issue 15)
+  if ! command -v mpirun >/dev/null || [ ! -x $B/bench_mpi ]; then
+    log "mpi: skipped (mpirun here: $(command -v mpirun || echo none); bench_mpi in the pack: $([ -x $B/bench_mpi ] && echo yes || echo no))"
+    return
+  fi
+  capped 80 "$RES/mpi_scaling.log" env BIN=$B N=1024 MAX=16 RANKS="1 2 4 8 16" SIZES=512,1024 \
+    FRAMES=3 OUT=$RES/mpi bash "$REPO/bench/mpi/strong_scaling.sh"
+  tail -14 "$RES/mpi_scaling.log" >>"$RES/summary.log"
+}
+
 step_ncu() { # 6. what limits the kernel (ncu works there with --clock-control none)
   capped 40 "$RES/ncu.txt" ncu --clock-control none --kernel-name regex:renderTilesKernel --launch-count 4 \
     --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
@@ -126,7 +137,8 @@ step_ncu() { # 6. what limits the kernel (ncu works there with --clock-control n
 }
 
 # The cap of each step (seconds): a step starts only when it fits in what is left.
-declare -A CAP=([tests]=100 [parity]=150 [render]=90 [bench]=70 [ooc]=50 [latency]=55 [cpu]=45 [ncu]=40)
+declare -A CAP=([tests]=100 [parity]=150 [render]=90 [bench]=70 [ooc]=50 [latency]=55 [cpu]=45 [mpi]=80
+  [ncu]=40)
 
 tar -C /tmp/vc -xJf "$R/pack.tar.xz" || { log "unpack failed"; pack; exit 1; }
 export LD_LIBRARY_PATH=/tmp/vc/lib:/usr/local/cuda/lib64
@@ -138,7 +150,8 @@ export VOLCAST_DATA_DIR=$D
   nproc
   free -g | head -2
   df -h /tmp | tail -1
-  command -v compute-sanitizer ncu nsys
+  command -v compute-sanitizer ncu nsys mpirun
+  mpirun --version 2>&1 | head -1
   echo "budget ${BUDGET}s, steps: $STEPS"
 } >"$RES/env.log" 2>&1
 cat "$RES/env.log" >>"$RES/summary.log"
