@@ -22,6 +22,9 @@ cp "$build/tests/volcast_gpu_tests" "$build"/bin/{bench_cuda_render,bench_cuda_o
 if [ -d "$cli_build" ]; then
   cmake --build "$cli_build" --target volcast_cli
   cp "$cli_build/bin/volcast" "$R/pack/bin/"
+  # the static libraries the CLI was linked from: the Python module is linked from them there,
+  # for that machine's interpreter (bench/device_python.sh)
+  mkdir -p "$R/pack/pylib" && cp "$cli_build"/src/libvolcast_*.a "$R/pack/pylib/"
 else
   echo "device_all_prep: no $cli_build (cmake --preset device): the pack has no CLI" >&2
 fi
@@ -42,7 +45,7 @@ for b in "$R"/pack/bin/*; do ldd "$b"; done | awk '{print $3}' | sort -u |
 # every dataset (32 MB, inside the xz pack: its raw volumes shrink): the GPU tests, the CPU/CUDA
 # parity of bench/parity and `volcast bench`
 cp -r "$data" "$R/pack/data" && chmod -R u+w "$R/pack/data"
-tar -C "$R/pack" -cf - bin lib data | xz -T"$(nproc)" -9 >"$R/pack.tar.xz"
+tar -C "$R/pack" -cf - bin lib data $( [ -d "$R/pack/pylib" ] && echo pylib) | xz -T"$(nproc)" -9 >"$R/pack.tar.xz"
 rm -rf "$R/pack"
 du -sh "$R"
 # The device tool carries at most 64 MiB. FFmpeg's codec libraries (the CLI's MP4 writer) and

@@ -13,7 +13,7 @@
 # Prepare on the workstation with bench/device_all_prep.sh; there: bash bench/device_all_run.sh [BUDGET]
 set -u
 BUDGET=${1:-560}
-STEPS=${STEPS:-tests parity render bench ooc latency cpu mpi ncu}
+STEPS=${STEPS:-tests parity render bench ooc latency cpu python mpi ncu}
 OUT=${OUT:-/tmp/out}
 RES=/tmp/res
 R=$PWD/.devtree/run
@@ -119,6 +119,19 @@ step_cpu() { # 5b. the CPU fast path on the machine's cores (issue 12: scaling o
   tail -14 "$RES/cpu_scaling.log" >>"$RES/summary.log"
 }
 
+step_python() { # 5c. the Python module there: device arrays on the GPU, overhead with CUDA (issue 14)
+  if [ ! -d /tmp/vc/pylib ]; then
+    log "python: skipped (the pack has no static libraries: see bench/device_all_prep.sh)"
+    return
+  fi
+  capped 150 "$RES/python.log" bash -c "ARCHIVES=/tmp/vc/pylib LIBS=/tmp/vc/lib OUT=/tmp/vc/py \
+      bash $REPO/bench/device_python.sh && export PYTHONPATH=/tmp/vc/py && { \
+    VOLCAST_CLI=$B/volcast VOLCAST_SHARED_DATA=$D python3 -m pytest -v -p no:cacheprovider \
+      $REPO/python/tests; python3 $REPO/bench/python_overhead.py $RES/python_overhead_cuda.json \
+      --backend cuda; }"
+  tail -30 "$RES/python.log" >>"$RES/summary.log"
+}
+
 step_mpi() { # 5c. data-parallel CPU rendering, 1..16 ranks on a 1024^3 volume (issue 15)
   if ! command -v mpirun >/dev/null || [ ! -x $B/bench_mpi ]; then
     log "mpi: skipped (mpirun here: $(command -v mpirun || echo none); bench_mpi in the pack: $([ -x $B/bench_mpi ] && echo yes || echo no))"
@@ -137,8 +150,8 @@ step_ncu() { # 6. what limits the kernel (ncu works there with --clock-control n
 }
 
 # The cap of each step (seconds): a step starts only when it fits in what is left.
-declare -A CAP=([tests]=100 [parity]=150 [render]=90 [bench]=70 [ooc]=50 [latency]=55 [cpu]=45 [mpi]=80
-  [ncu]=40)
+declare -A CAP=([tests]=100 [parity]=150 [render]=90 [bench]=70 [ooc]=50 [latency]=55 [cpu]=45
+  [python]=150 [mpi]=80 [ncu]=40)
 
 tar -C /tmp/vc -xJf "$R/pack.tar.xz" || { log "unpack failed"; pack; exit 1; }
 export LD_LIBRARY_PATH=/tmp/vc/lib:/usr/local/cuda/lib64
@@ -157,7 +170,7 @@ export VOLCAST_DATA_DIR=$D
 cat "$RES/env.log" >>"$RES/summary.log"
 pack
 for s in $STEPS; do
-  if [ ! -x $B/volcast ] && [[ " parity bench latency " == *" $s "* ]]; then
+  if [ ! -x $B/volcast ] && [[ " parity bench latency python " == *" $s "* ]]; then
     log "$s: skipped (the pack has no CLI: see bench/device_all_prep.sh)"
     continue
   fi
