@@ -32,10 +32,10 @@ class DeviceArray:
     """A C-contiguous copy of a numpy array in GPU memory, exposing __cuda_array_interface__."""
 
     def __init__(self, host, stream=1):
+        host = np.ascontiguousarray(host)
         self.rt = cudart()
         self.ptr = ctypes.c_void_p()
         assert self.rt.cudaMalloc(ctypes.byref(self.ptr), ctypes.c_size_t(host.nbytes)) == 0
-        host = np.ascontiguousarray(host)
         assert self.rt.cudaMemcpy(self.ptr, host.ctypes.data_as(ctypes.c_void_p),
                                   ctypes.c_size_t(host.nbytes), 1) == 0  # host to device
         self.__cuda_array_interface__ = {

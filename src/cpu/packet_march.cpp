@@ -193,8 +193,7 @@ HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb
     tb = hn::IfThenElse(sameSide, tb, tm);
   }
   const TableAt at = tableAt(in, iso);
-  V3 rgb{lerpEntries(tableEntries(in, at, 0), at.f), lerpEntries(tableEntries(in, at, 1), at.f),
-         lerpEntries(tableEntries(in, at, 2), at.f)};
+  const V3 rgb{tableChannel(in, at, 0), tableChannel(in, at, 1), tableChannel(in, at, 2)};
   if (!in.march.shading.enabled) return rgb;
   const Cell c = cellAtTime(in, l, hn::Mul(half, hn::Add(ta, tb)));
   readCell<L, true>(in, c, r);
@@ -363,10 +362,10 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   if (kKind == kMip) {  // core::finishRay: the TF at the maximum, when any sample was taken
     const MF any = sampled;
     const TableAt at = tableAt(in, maxV);
-    ar = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 0), at.f));
-    ag = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 1), at.f));
-    ab = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 2), at.f));
-    aa = hn::IfThenElseZero(any, lerpEntries(tableEntries(in, at, 3), at.f));
+    ar = hn::IfThenElseZero(any, tableChannel(in, at, 0));
+    ag = hn::IfThenElseZero(any, tableChannel(in, at, 1));
+    ab = hn::IfThenElseZero(any, tableChannel(in, at, 2));
+    aa = hn::IfThenElseZero(any, tableChannel(in, at, 3));
   }
   if (kKind == kIso && !hn::AllFalse(df, crossed)) {
     const V3 hit = isoHits<L>(in, l, crossTa, crossVa, crossTb);

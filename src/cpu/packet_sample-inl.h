@@ -212,6 +212,10 @@ HWY_INLINE EntryPair alphaEntries(const MarchInputs& in, const TableAt& at) {
 HWY_INLINE VF lerpEntries(const EntryPair& e, VF f) {
   return lerp(e.a, e.b, f);
 }
+// One channel of core::lookupTable at the lookup (the float table: exact, as the reference).
+HWY_INLINE VF tableChannel(const MarchInputs& in, const TableAt& at, int channel) {
+  return lerpEntries(tableEntries(in, at, channel), at.f);
+}
 
 // The premultiplied rgb at the lookup from the packed colours (PackedColours): each entry's
 // straight colour times its exact alpha, then lerped as core::lookupTable lerps.
