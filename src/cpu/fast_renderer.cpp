@@ -64,11 +64,16 @@ class TileRenderer {
         count = int(wl_->regionBegin[r + 1] - wl_->regionBegin[r]);
       }
       const int w = p.x1 - p.x0, n = w * (p.y1 - p.y0);
+      int col = 0, row = 0;  // of the region's next pixel, row-major (no division per lane)
       for (int first = 0; first < n; first += lanes) {
         const int m = std::min(lanes, n - first);
         for (int j = 0; j < m; ++j) {
-          px[j] = p.x0 + (first + j) % w;
-          py[j] = p.y0 + (first + j) / w;
+          px[j] = p.x0 + col;
+          py[j] = p.y0 + row;
+          if (++col == w) {
+            col = 0;
+            ++row;
+          }
         }
         kernel_.setup(f_, px, py, m, rays);
         if (f_.part.enabled) clipToPart(f_, px, py, m, rays);
@@ -200,15 +205,20 @@ CpuFrameResult renderFrameFast(const FastFrame& ff, float* rgba) {
   in.march = f.march;
   in.background = f.background;
   if (ff.ranges && ff.ranges->usesThresholds() && f.march.mode == core::Mode::Dvr) {
-    in.visibleLo = ff.ranges->neededHiMin();
-    in.visibleHi = ff.ranges->neededLoMax();
+    // In stored units; the thresholds carry a margin (OpacityRangeTable's eps, 1e-5 of the
+    // values' magnitude) far above the ulp this division and DVR's arithmetic can move a value.
+    in.visibleLo = ff.ranges->neededHiMin() / in.scale;
+    in.visibleHi = ff.ranges->neededLoMax() / in.scale;
   }
+  const float last = float(ff.tableSize - 1);
+  in.storedToTable.scale = in.scale * f.march.windowInvWidth * last;
+  in.storedToTable.offset = -f.march.windowLo * f.march.windowInvWidth * last;
+  const core::Vec3 is = f.march.invSpacing;
+  in.storedGradientScale =
+      core::Vec3{0.5f * is.x * in.scale, 0.5f * is.y * in.scale, 0.5f * is.z * in.scale};
   if (ff.skip && ff.skip->usable) {
-    in.skipLevels = ff.skip->levels;
-    for (int l = 0; l < in.skipLevels; ++l) {
-      in.skip[l] = ff.skip->cls[l].data();
-      in.skipDims[l] = ff.skip->dims[l];
-    }
+    in.skip = ff.skip->cls[0].data();
+    in.skipDims = ff.skip->dims[0];
     in.skipShift = ff.skip->shift;
   }
   return renderTiles(ff, in, rgba);

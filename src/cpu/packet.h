@@ -64,13 +64,19 @@ struct MarchInputs {
   const float* alpha = nullptr;         // PackedColours::alpha
   // DVR: a value outside [visibleLo, visibleHi] has zero opacity (OpacityRangeTable's thresholds,
   // conservative), so its table lookup can be left out; the full range when unknown.
+  // In stored units (DVR's arithmetic: packet_sample-inl.h, Arith::kFast).
   float visibleLo = -3.0e38f, visibleHi = 3.0e38f;
+  // DVR's table position from a stored value, v * scale + offset (the window, the type's scale
+  // and the table's size folded), and its gradient's factor 0.5 / spacing x the type's scale.
+  struct {
+    float scale = 0, offset = 0;
+  } storedToTable;
+  core::Vec3 storedGradientScale{};
   core::MarchParams march;
   core::Vec4 background;  // premultiplied
-  // SkipGrid::cls per level, or skipLevels == 0: no skipping.
-  const uint8_t* skip[3] = {nullptr, nullptr, nullptr};
-  core::Int3 skipDims[3];
-  int skipLevels = 0;
+  // SkipGrid::cls[0] (each leaf's class and coarsest empty level), or null: no skipping.
+  const uint8_t* skip = nullptr;
+  core::Int3 skipDims;  // leaves per axis
   int skipShift = 3;
 };
 

@@ -1,7 +1,8 @@
 // Per target (Highway): rows of voxels for a packet of samples, from the padded volume by
 // 32-bit gathers at byte offsets. A "quad" is the four voxels x - 1 .. x + 2 of a row (a sample
 // and its x-gradient), a "pair" the two voxels x, x + 1 (a sample); Rows<T> offsets address voxel
-// x - 1. Values come out as the reference sampler reads them: float(voxel) * scale.
+// x - 1. Values come out as stored (float(voxel)); the sampling code applies the type's scale
+// (readCell: exactly where the reference sampler does, or folded into later constants).
 // Included by packet_march.cpp once per target (the usual Highway include guard).
 #if defined(VOLCAST_CPU_PACKET_FETCH_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef VOLCAST_CPU_PACKET_FETCH_INL_H_
@@ -45,11 +46,11 @@ HWY_INLINE VI truncInRange(VF v) {
 HWY_INLINE VU gatherWord(const uint8_t* base, VI offset) {
   return hn::GatherOffset(DU(), reinterpret_cast<const uint32_t*>(base), offset);
 }
-HWY_INLINE VF toFloat(VU v, VF scale) {
-  return hn::Mul(hn::ConvertTo(DF(), hn::BitCast(DI(), v)), scale);
+HWY_INLINE VF toFloat(VU v) {
+  return hn::ConvertTo(DF(), hn::BitCast(DI(), v));
 }
-HWY_INLINE VF toFloat(VI v, VF scale) {
-  return hn::Mul(hn::ConvertTo(DF(), v), scale);
+HWY_INLINE VF toFloat(VI v) {
+  return hn::ConvertTo(DF(), v);
 }
 
 // Entries i and i + 1 of a 32-bit table for every lane, from the lanes' byte offsets 4 i: one
@@ -72,11 +73,11 @@ HWY_INLINE void gatherPair(const uint32_t* table, VI byteOffset, VU& first, VU& 
 #endif
 }
 
-// Byte i (u8), half i (16-bit) or the word (f32) of gathered words, as float * scale.
-HWY_INLINE VF byteOf(VU w, int i, VF s) {
+// Byte i (u8), half i (16-bit) or the word (f32) of gathered words, as float.
+HWY_INLINE VF byteOf(VU w, int i) {
   const VU v = i == 3 ? hn::ShiftRightSame(w, 24)
                       : hn::And(hn::ShiftRightSame(w, 8 * i), hn::Set(DU(), 0xFFu));
-  return toFloat(v, s);
+  return toFloat(v);
 }
 
 template <class T>
@@ -84,15 +85,15 @@ struct Rows;
 
 template <>
 struct Rows<uint8_t> {
-  static HWY_INLINE void quad(const uint8_t* base, VI off, VF s, VF q[4]) {
+  static HWY_INLINE void quad(const uint8_t* base, VI off, VF q[4]) {
     const VU w = gatherWord(base, off);
     for (int i = 0; i < 4; ++i)
-      q[i] = byteOf(w, i, s);
+      q[i] = byteOf(w, i);
   }
-  static HWY_INLINE void pair(const uint8_t* base, VI off, VF s, VF& a, VF& b) {
+  static HWY_INLINE void pair(const uint8_t* base, VI off, VF& a, VF& b) {
     const VU w = gatherWord(base, off);
-    a = byteOf(w, 1, s);
-    b = byteOf(w, 2, s);
+    a = byteOf(w, 1);
+    b = byteOf(w, 2);
   }
 };
 
@@ -101,28 +102,28 @@ template <class T>
 struct Half;
 template <>
 struct Half<uint16_t> {
-  static HWY_INLINE void split(VU w, VF s, VF& lo, VF& hi) {
-    lo = toFloat(hn::And(w, hn::Set(DU(), 0xFFFFu)), s);
-    hi = toFloat(hn::ShiftRight<16>(w), s);
+  static HWY_INLINE void split(VU w, VF& lo, VF& hi) {
+    lo = toFloat(hn::And(w, hn::Set(DU(), 0xFFFFu)));
+    hi = toFloat(hn::ShiftRight<16>(w));
   }
 };
 template <>
 struct Half<int16_t> {
-  static HWY_INLINE void split(VU w, VF s, VF& lo, VF& hi) {
+  static HWY_INLINE void split(VU w, VF& lo, VF& hi) {
     const VI v = hn::BitCast(DI(), w);
-    lo = toFloat(hn::ShiftRight<16>(hn::ShiftLeft<16>(v)), s);  // arithmetic: sign-extends
-    hi = toFloat(hn::ShiftRight<16>(v), s);
+    lo = toFloat(hn::ShiftRight<16>(hn::ShiftLeft<16>(v)));  // arithmetic: sign-extends
+    hi = toFloat(hn::ShiftRight<16>(v));
   }
 };
 
 template <class T>
 struct Rows16 {
-  static HWY_INLINE void quad(const uint8_t* base, VI off, VF s, VF q[4]) {
-    Half<T>::split(gatherWord(base, off), s, q[0], q[1]);
-    Half<T>::split(gatherWord(base, hn::Add(off, hn::Set(DI(), 4))), s, q[2], q[3]);
+  static HWY_INLINE void quad(const uint8_t* base, VI off, VF q[4]) {
+    Half<T>::split(gatherWord(base, off), q[0], q[1]);
+    Half<T>::split(gatherWord(base, hn::Add(off, hn::Set(DI(), 4))), q[2], q[3]);
   }
-  static HWY_INLINE void pair(const uint8_t* base, VI off, VF s, VF& a, VF& b) {
-    Half<T>::split(gatherWord(base, hn::Add(off, hn::Set(DI(), 2))), s, a, b);
+  static HWY_INLINE void pair(const uint8_t* base, VI off, VF& a, VF& b) {
+    Half<T>::split(gatherWord(base, hn::Add(off, hn::Set(DI(), 2))), a, b);
   }
 };
 template <>
@@ -132,18 +133,17 @@ struct Rows<int16_t> : Rows16<int16_t> {};
 
 template <>
 struct Rows<float> {
-  static HWY_INLINE VF at(const uint8_t* base, VI off, int bytes, VF s) {
-    const VF v = hn::GatherOffset(DF(), reinterpret_cast<const float*>(base),
-                                  hn::Add(off, hn::Set(DI(), bytes)));
-    return hn::Mul(v, s);
+  static HWY_INLINE VF at(const uint8_t* base, VI off, int bytes) {
+    return hn::GatherOffset(DF(), reinterpret_cast<const float*>(base),
+                            hn::Add(off, hn::Set(DI(), bytes)));
   }
-  static HWY_INLINE void quad(const uint8_t* base, VI off, VF s, VF q[4]) {
+  static HWY_INLINE void quad(const uint8_t* base, VI off, VF q[4]) {
     for (int i = 0; i < 4; ++i)
-      q[i] = at(base, off, 4 * i, s);
+      q[i] = at(base, off, 4 * i);
   }
-  static HWY_INLINE void pair(const uint8_t* base, VI off, VF s, VF& a, VF& b) {
-    a = at(base, off, 4, s);
-    b = at(base, off, 8, s);
+  static HWY_INLINE void pair(const uint8_t* base, VI off, VF& a, VF& b) {
+    a = at(base, off, 4);
+    b = at(base, off, 8);
   }
 };
 
@@ -156,20 +156,19 @@ template <class T>
 struct LinearRows {
   VI dy;
   const uint8_t* base;
-  VF s;
   HWY_INLINE void face(VI off, VF& a0, VF& b0, VF& a1, VF& b1) const {
-    Rows<T>::pair(base, off, s, a0, b0);
-    Rows<T>::pair(base, hn::Add(off, dy), s, a1, b1);
+    Rows<T>::pair(base, off, a0, b0);
+    Rows<T>::pair(base, hn::Add(off, dy), a1, b1);
   }
   HWY_INLINE void faceQuads(VI off, VF q0[4], VF q1[4]) const {
-    Rows<T>::quad(base, off, s, q0);
-    Rows<T>::quad(base, hn::Add(off, dy), s, q1);
+    Rows<T>::quad(base, off, q0);
+    Rows<T>::quad(base, hn::Add(off, dy), q1);
   }
   HWY_INLINE void rowBelow(VI off, VF& a, VF& b) const {
-    Rows<T>::pair(base, hn::Sub(off, dy), s, a, b);
+    Rows<T>::pair(base, hn::Sub(off, dy), a, b);
   }
   HWY_INLINE void rowTwoAbove(VI off, VF& a, VF& b) const {
-    Rows<T>::pair(base, hn::Add(off, hn::Add(dy, dy)), s, a, b);
+    Rows<T>::pair(base, hn::Add(off, hn::Add(dy, dy)), a, b);
   }
 };
 
@@ -178,35 +177,34 @@ struct LinearRows {
 struct PairedRows {
   VI dy;
   const uint8_t* base;
-  VF s;
   HWY_INLINE void face(VI off, VF& a0, VF& b0, VF& a1, VF& b1) const {
     const VU w = gatherWord(base, off);
-    a0 = byteOf(w, 0, s);
-    a1 = byteOf(w, 1, s);
-    b0 = byteOf(w, 2, s);
-    b1 = byteOf(w, 3, s);
+    a0 = byteOf(w, 0);
+    a1 = byteOf(w, 1);
+    b0 = byteOf(w, 2);
+    b1 = byteOf(w, 3);
   }
   HWY_INLINE void faceQuads(VI off, VF q0[4], VF q1[4]) const {
     const VI two = hn::Set(DI(), 2);
     const VU lo = gatherWord(base, hn::Sub(off, two)), hi = gatherWord(base, hn::Add(off, two));
-    q0[0] = byteOf(lo, 0, s);
-    q1[0] = byteOf(lo, 1, s);
-    q0[1] = byteOf(lo, 2, s);
-    q1[1] = byteOf(lo, 3, s);
-    q0[2] = byteOf(hi, 0, s);
-    q1[2] = byteOf(hi, 1, s);
-    q0[3] = byteOf(hi, 2, s);
-    q1[3] = byteOf(hi, 3, s);
+    q0[0] = byteOf(lo, 0);
+    q1[0] = byteOf(lo, 1);
+    q0[1] = byteOf(lo, 2);
+    q1[1] = byteOf(lo, 3);
+    q0[2] = byteOf(hi, 0);
+    q1[2] = byteOf(hi, 1);
+    q0[3] = byteOf(hi, 2);
+    q1[3] = byteOf(hi, 3);
   }
   HWY_INLINE void rowBelow(VI off, VF& a, VF& b) const {  // the pair row y - 1: its first row
     const VU w = gatherWord(base, hn::Sub(off, dy));
-    a = byteOf(w, 0, s);
-    b = byteOf(w, 2, s);
+    a = byteOf(w, 0);
+    b = byteOf(w, 2);
   }
   HWY_INLINE void rowTwoAbove(VI off, VF& a, VF& b) const {  // the pair row y + 1: its second row
     const VU w = gatherWord(base, hn::Add(off, dy));
-    a = byteOf(w, 1, s);
-    b = byteOf(w, 3, s);
+    a = byteOf(w, 1);
+    b = byteOf(w, 3);
   }
 };
 

@@ -40,7 +40,7 @@ HWY_INLINE MF toF(hn::Mask<DI> m) {
 // The lanes' rays, loaded once per packet.
 struct Lanes {
   V3 o, d, toEye, toLight, half;
-  V3 invD;  // 1 / d (infinite on an axis the ray does not move along)
+  V3 invD;  // 1 / d, clamped to +-1e30 (an axis the ray does not move along: +-1e30)
   VF t0, t1, tBase, delta, dt, invDt;
   MF live;
 };
@@ -60,7 +60,11 @@ HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt) {
   l.dt = hn::Set(df, dt);
   l.invDt = hn::Set(df, 1.0f / dt);
   const VF one = hn::Set(df, 1.0f);
-  l.invD = V3{hn::Div(one, l.d.x), hn::Div(one, l.d.y), hn::Div(one, l.d.z)};
+  // 1 / d clamped to +-1e30: finite, so that the slab test of skipping needs no case for an axis
+  // the ray does not move along (0 x invD stays 0; bounds stay below 3.4e38).
+  const VF big = hn::Set(df, 1.0e30f);
+  auto inverse = [&](VF d) { return hn::Min(hn::Max(hn::Div(one, d), hn::Neg(big)), big); };
+  l.invD = V3{inverse(l.d.x), inverse(l.d.y), inverse(l.d.z)};
   l.live = toF(hn::Ne(hn::Load(DI(), r.live), hn::Zero(DI())));
   return l;
 }
@@ -74,24 +78,21 @@ HWY_INLINE Cell cellAtTime(const MarchInputs& in, const Lanes& l, VF t) {
                 hn::Add(l.o.z, hn::Mul(l.d.z, t)));
 }
 
-// The class at a node of one skip level (SkipGrid::cls), by 32-bit gathers of its byte.
-HWY_INLINE VI nodeIndex(const MarchInputs& in, int level, VI x, VI y, VI z) {
+// A leaf's byte (SkipGrid::cls[0]: its class and coarsest empty level), by 32-bit gathers.
+HWY_INLINE VI leafIndex(const MarchInputs& in, VI x, VI y, VI z) {
   const DI di;
-  const core::Int3 d = in.skipDims[level];
+  const core::Int3 d = in.skipDims;
   return hn::Add(hn::Mul(hn::Add(hn::Mul(z, hn::Set(di, d.y)), y), hn::Set(di, d.x)), x);
 }
-HWY_INLINE VI classOfNode(const MarchInputs& in, int level, VI idx) {
-  return hn::BitCast(DI(), hn::And(gatherWord(in.skip[level], idx), hn::Set(DU(), 0xFFu)));
-}
-HWY_INLINE VI classAt(const MarchInputs& in, int level, VI x, VI y, VI z) {
-  return classOfNode(in, level, nodeIndex(in, level, x, y, z));
+HWY_INLINE VI leafByte(const MarchInputs& in, VI idx) {
+  return hn::BitCast(DI(), hn::And(gatherWord(in.skip, idx), hn::Set(DU(), 0xFFu)));
 }
 
 // The leaf (level-0 node) of each lane's sample: its clamped cell >> log2 B, clamped to the grid.
 HWY_INLINE void leafOf(const MarchInputs& in, const Cell& c, VI leaf[3]) {
   const DI di;
   const VI z = hn::Zero(di);
-  const core::Int3 d = in.skipDims[0];
+  const core::Int3 d = in.skipDims;
   leaf[0] = hn::Min(hn::ShiftRightSame(hn::Max(c.ix, z), in.skipShift), hn::Set(di, d.x - 1));
   leaf[1] = hn::Min(hn::ShiftRightSame(hn::Max(c.iy, z), in.skipShift), hn::Set(di, d.y - 1));
   leaf[2] = hn::Min(hn::ShiftRightSame(hn::Max(c.iz, z), in.skipShift), hn::Set(di, d.z - 1));
@@ -100,6 +101,8 @@ HWY_INLINE void leafOf(const MarchInputs& in, const Cell& c, VI leaf[3]) {
 // One axis of the slab test against the lane's node box shrunk by delta. node: the node index
 // on this axis at the lane's level, side: log2 of the node side, last: the level's last index
 // (nodes at either end of the grid reach to infinity there: clamped cells fall into them).
+// invD is finite (Lanes::invD), so an axis the ray does not move along gives +-huge bounds
+// around o inside the slab (no constraint) and none that holds outside it.
 HWY_INLINE void nodeSlab(VI node, VI side, VI last, VF o, VF invD, VF delta, VF& enter, VF& exit) {
   const DF df;
   const DI di;
@@ -109,9 +112,8 @@ HWY_INLINE void nodeSlab(VI node, VI side, VI last, VF o, VF invD, VF delta, VF&
   const VF lo = hn::IfThenElse(toF(hn::Eq(node, hn::Zero(di))), hn::Neg(inf), hn::Add(lo0, delta));
   const VF hi = hn::IfThenElse(toF(hn::Eq(node, last)), inf, hn::Sub(hi0, delta));
   const VF ta = hn::Mul(hn::Sub(lo, o), invD), tb = hn::Mul(hn::Sub(hi, o), invD);
-  const MF flat = hn::IsInf(invD);  // p stays o exactly on this axis: no constraint
-  enter = hn::Max(enter, hn::IfThenElse(flat, hn::Neg(inf), hn::Min(ta, tb)));
-  exit = hn::Min(exit, hn::IfThenElse(flat, inf, hn::Max(ta, tb)));
+  enter = hn::Max(enter, hn::Min(ta, tb));
+  exit = hn::Min(exit, hn::Max(ta, tb));
 }
 
 // Why skipping is exact: every lane that takes sample k has it in a leaf of class != kNeeded
@@ -124,25 +126,17 @@ HWY_INLINE void nodeSlab(VI node, VI side, VI last, VF o, VF invD, VF delta, VF&
 // below every visible value, so the visible maximum (or the background) is unchanged; iso: they
 // lie on the side of the iso value of the lane's previous sample (checked), so no crossing is
 // among them, and the lane's previous sample becomes the last of them with that side.
-HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const VI leaf[3], VF t, MF act,
-                      int k) {
+// level: per lane, that coarsest level (SkipGrid's bits 2-3 of the leaf). A level's node count
+// per axis is ceil(leaves / 2^level), so its last index is (leaves - 1) >> level.
+HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const VI leaf[3], VI level, VF t,
+                      MF act, int k) {
   const DF df;
   const DI di;
-  VI level = hn::Zero(di);
-  for (int lv = 1; lv < in.skipLevels; ++lv) {  // the coarsest empty level per lane
-    const VI c = classAt(in, lv, hn::ShiftRightSame(leaf[0], lv), hn::ShiftRightSame(leaf[1], lv),
-                         hn::ShiftRightSame(leaf[2], lv));
-    const auto up = hn::And(hn::Ne(c, hn::Zero(di)), hn::Eq(level, hn::Set(di, lv - 1)));
-    level = hn::IfThenElse(up, hn::Set(di, lv), level);
-  }
   const VI side = hn::Add(level, hn::Set(di, in.skipShift));
   VF enter = hn::Set(df, -3.0e38f), exit = hn::Set(df, 3.0e38f);
   const VF o[3] = {l.o.x, l.o.y, l.o.z}, inv[3] = {l.invD.x, l.invD.y, l.invD.z};
   for (int a = 0; a < 3; ++a) {
-    VI last = hn::Set(di, (&in.skipDims[0].x)[a] - 1);
-    for (int lv = 1; lv < in.skipLevels; ++lv)
-      last = hn::IfThenElse(hn::Eq(level, hn::Set(di, lv)),
-                            hn::Set(di, (&in.skipDims[lv].x)[a] - 1), last);
+    const VI last = hn::Set(di, (&in.skipDims.x)[a] - 1) >> level;
     nodeSlab((leaf[a] >> level), side, last, o[a], inv[a], l.delta, enter, exit);
   }
   const VF q = hn::Min(hn::Ceil(hn::Mul(hn::Sub(exit, l.tBase), l.invDt)), hn::Set(df, 1.0e9f));
@@ -155,18 +149,22 @@ HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const VI leaf[3], V
 // Prefetches the cells kPrefetchSteps lattice steps ahead for four of the packet's lanes (its
 // first and last, two between): a ray that crosses slices leaves the hardware prefetchers
 // behind. Measured (NOTES.md): 10-16 % off a frame; 3, 6 or 12 steps ahead make no difference.
+// The cell ahead is this one's offset plus the lane's displacement over those steps rounded to
+// whole voxels (aheadBytes): within a voxel of the exact cell, which is all a prefetch needs.
 constexpr float kPrefetchSteps = 6;
-HWY_INLINE void prefetchAhead(const MarchInputs& in, const Lanes& l, VF t, VF ahead) {
+HWY_INLINE VI aheadBytes(const MarchInputs& in, const Lanes& l, float dt) {
+  const DF df;
   const DI di;
-  const VF ta = hn::Add(t, ahead);
-  const VI x = truncInRange(hn::Add(l.o.x, hn::Mul(l.d.x, ta)));
-  const VI y = truncInRange(hn::Add(l.o.y, hn::Mul(l.d.y, ta)));
-  const VI z = truncInRange(hn::Add(l.o.z, hn::Mul(l.d.z, ta)));
-  const VI off =
-      hn::Add(hn::Add(hn::Mul(z, hn::Set(di, in.zBytes)), hn::Mul(y, hn::Set(di, in.yBytes))),
-              hn::Add(hn::Mul(x, hn::Set(di, in.xBytes)), hn::Set(di, in.bias)));
+  const VF s = hn::Set(df, kPrefetchSteps * dt);
+  auto voxels = [&](VF d) { return hn::NearestInt(hn::Mul(d, s)); };
+  return hn::Add(hn::Add(hn::Mul(voxels(l.d.z), hn::Set(di, in.zBytes)),
+                         hn::Mul(voxels(l.d.y), hn::Set(di, in.yBytes))),
+                 hn::Mul(voxels(l.d.x), hn::Set(di, in.xBytes)));
+}
+HWY_INLINE void prefetchAhead(const MarchInputs& in, VI cellOffset, VI ahead) {
+  const DI di;
   alignas(64) int32_t o[kMaxLanes];
-  hn::Store(off, di, o);
+  hn::Store(hn::Add(cellOffset, ahead), di, o);
   const uintptr_t base = reinterpret_cast<uintptr_t>(in.voxels);
   const int last = int(hn::Lanes(di)) - 1;
   for (const int j : {0, last / 3, 2 * last / 3, last}) {
@@ -187,7 +185,7 @@ HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb
   CellRows r;
   for (int i = 0; i < in.march.bisectionSteps; ++i) {
     const VF tm = hn::Mul(half, hn::Add(ta, tb));
-    readCell<L, false>(in, cellAtTime(in, l, tm), r);
+    readCell<L, false, Arith::kExact>(in, cellAtTime(in, l, tm), r);
     const MF sameSide = hn::Not(hn::Xor(hn::Lt(r.value, iso), aBelow));
     ta = hn::IfThenElse(sameSide, tm, ta);
     tb = hn::IfThenElse(sameSide, tb, tm);
@@ -196,8 +194,9 @@ HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb
   const V3 rgb{tableChannel(in, at, 0), tableChannel(in, at, 1), tableChannel(in, at, 2)};
   if (!in.march.shading.enabled) return rgb;
   const Cell c = cellAtTime(in, l, hn::Mul(half, hn::Add(ta, tb)));
-  readCell<L, true>(in, c, r);
-  return blinnPhong(in, rgb, hn::Set(df, 1.0f), gradient<L>(in, c, r), l.toEye, l.toLight, l.half);
+  readCell<L, true, Arith::kExact>(in, c, r);
+  const V3 g = gradient<L, Arith::kExact>(in, c, r);
+  return blinnPhong(in, rgb, hn::Set(df, 1.0f), g, l.toEye, l.toLight, l.half);
 }
 
 template <class L, int kKind>
@@ -216,8 +215,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   MF sampled = hn::FirstN(df, 0);  // lanes that took a sample (MIP's finish needs it)
   int64_t samples = 0, skipped = 0;
   MF done = hn::Not(l.live), crossed = hn::FirstN(df, 0);
-  const bool skipping = in.skipLevels > 0;
-  const VF prefetchDistance = hn::Set(df, kPrefetchSteps * m.dt);
+  const bool skipping = in.skip != nullptr;
+  const VI ahead = aheadBytes(in, l, m.dt);
   const VF visibleLo = hn::Set(df, in.visibleLo), visibleHi = hn::Set(df, in.visibleHi);
   out.steps = 0;
   bool checkSkip = true;  // DVR: only while the last samples composited nothing
@@ -228,6 +227,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   // A sample's cell depends on k alone, so a read-ahead cell is valid whenever k comes next, in
   // any segment. MIP and iso classify nothing per sample and measured slower with it.
   constexpr bool kQuads = kKind == kDvrShaded;
+  constexpr bool kDvr = kKind == kDvrFlat || kKind == kDvrShaded;
+  constexpr Arith kA = kDvr ? Arith::kFast : Arith::kExact;  // see Arith
   int kReady = INT_MIN;
   Cell cReady{};
   CellRows rReady{};
@@ -236,12 +237,12 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   // if/else, measured 2-4 % slower in DVR (NOTES.md, 15).
   auto readCellNow = [&](const Cell& at) {
     CellRows rows;
-    readCell<L, kQuads>(in, at, rows);
+    readCell<L, kQuads, kA>(in, at, rows);
     return rows;
   };
   auto readAhead = [&](int kNow) {
     cReady = cellAtTime(in, l, timeAt(l, kNow + 1));
-    readCell<L, kQuads>(in, cReady, rReady);
+    readCell<L, kQuads, kA>(in, cReady, rReady);
     kReady = kNow + 1;
   };
 
@@ -272,12 +273,12 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
         leafOf(in, c, leaf);
         // A ray stays in a leaf for several steps: the classes of the last check are reused
         // while every active lane is still in the leaf it was in then.
-        const VI idx = nodeIndex(in, 0, leaf[0], leaf[1], leaf[2]);
+        const VI idx = leafIndex(in, leaf[0], leaf[1], leaf[2]);
         if (!hn::AllTrue(di, hn::Or(hn::Eq(idx, checkedLeaf), hn::Not(toI(act))))) {
           checkedLeaf = idx;
-          checkedClass = classOfNode(in, 0, idx);
+          checkedClass = leafByte(in, idx);
         }
-        const VI cls = checkedClass;
+        const VI cls = hn::And(checkedClass, hn::Set(di, SkipGrid::kClassMask));
         auto can = hn::Ne(cls, hn::Zero(di));
         if (kKind == kIso) {  // a lane whose previous sample is on the other side must look
           const auto below = hn::Eq(cls, hn::Set(di, SkipGrid::kSkipBelow));
@@ -287,7 +288,8 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           can = hn::And(can, hn::Or(hn::Not(consecutive), sameSide));
         }
         if (hn::AllTrue(di, hn::Or(can, hn::Not(toI(act))))) {
-          int next = skipTo(in, l, leaf, t, act, k);
+          const VI coarsest = hn::ShiftRight<SkipGrid::kCoarsestShift>(checkedClass);
+          int next = skipTo(in, l, leaf, coarsest, t, act, k);
           const auto pending = hn::And(toI(hn::AndNot(done, valid)), hn::Gt(kb, kv));
           if (!hn::AllFalse(di, pending)) next = std::min(next, laneMin(kb, pending));
           const auto a = toI(act);
@@ -304,7 +306,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           continue;
         }
       }
-      prefetchAhead(in, l, t, prefetchDistance);
+      prefetchAhead(in, c.off, ahead);
       samples += int64_t(hn::CountTrue(df, act));
       if (kKind == kMip) sampled = hn::Or(sampled, act);
       ++out.steps;
@@ -316,22 +318,22 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
             hn::And(act, hn::And(hn::Ge(r.value, visibleLo), hn::Le(r.value, visibleHi)));
         checkSkip = true;
         if (!hn::AllFalse(df, maybe)) {
-          const TableAt at = tableAt(in, r.value);
+          const TableAt at = tableAt<kA>(in, r.value);
           const EntryPair alphas = alphaEntries(in, at);
-          const VF alpha = lerp(alphas.a, alphas.b, at.f);
+          const VF alpha = mix<kA>(alphas.a, alphas.b, at.f);
           const MF paint = hn::And(act, hn::Gt(alpha, zero));
           checkSkip = hn::AllFalse(df, paint);
           if (!checkSkip) {
-            V3 rgb = tableColour(in, at, alphas);
+            V3 rgb = tableColour<kA>(in, at, alphas);
             if (kKind == kDvrShaded) {
-              const V3 g = gradient<L>(in, c, r);
-              rgb = blinnPhong(in, rgb, alpha, g, l.toEye, l.toLight, l.half);
+              const V3 g = gradient<L, kA>(in, c, r);
+              rgb = shade<kA>(in, rgb, alpha, g, l.toEye, l.toLight, l.half);
             }
             const VF w = hn::Sub(one, aa);  // core::compositeFrontToBack
-            ar = hn::IfThenElse(paint, hn::Add(ar, hn::Mul(w, rgb.x)), ar);
-            ag = hn::IfThenElse(paint, hn::Add(ag, hn::Mul(w, rgb.y)), ag);
-            ab = hn::IfThenElse(paint, hn::Add(ab, hn::Mul(w, rgb.z)), ab);
-            aa = hn::IfThenElse(paint, hn::Add(aa, hn::Mul(w, alpha)), aa);
+            ar = hn::IfThenElse(paint, hn::MulAdd(w, rgb.x, ar), ar);
+            ag = hn::IfThenElse(paint, hn::MulAdd(w, rgb.y, ag), ag);
+            ab = hn::IfThenElse(paint, hn::MulAdd(w, rgb.z, ab), ab);
+            aa = hn::IfThenElse(paint, hn::MulAdd(w, alpha, aa), aa);
             done = hn::Or(done, hn::And(paint, hn::Ge(aa, term)));
           }
         }

@@ -1,7 +1,6 @@
-// Per target (Highway): the per-sample math of the shared core for a packet of samples, with the
-// same operations in the same order as core/sampling.h, classify.h, shading.h and composite.h
-// (the fast path's sources are compiled without FMA contraction), so a sample's value, colour and
-// gradient are the reference's bit for bit; only powf of the specular term is a vector exp/log.
+// Per target (Highway): the per-sample math of the shared core for a packet of samples, in two
+// arithmetics (Arith): the reference's operations in its order, or DVR's faster arrangement of
+// the same formulas.
 #if defined(VOLCAST_CPU_PACKET_SAMPLE_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef VOLCAST_CPU_PACKET_SAMPLE_INL_H_
 #undef VOLCAST_CPU_PACKET_SAMPLE_INL_H_
@@ -19,9 +18,24 @@
 HWY_BEFORE_NAMESPACE();
 namespace volcast::cpu::HWY_NAMESPACE {
 
+// kExact: the same operations in the same order as core/sampling.h, classify.h, shading.h and
+// composite.h (the fast path's sources are compiled without FMA contraction), so a sample's
+// value, colour and gradient are the reference's bit for bit (MIP and iso: a crossing or a
+// maximum must not move by an ulp). kFast (DVR): values in stored units (the type's scale folded
+// into the table position and the gradient's factor), fused multiply-adds, the gradient from
+// corner differences (central differences of trilinear samples one voxel apart are the trilinear
+// interpolation of the corners' differences), colours lerped by two weights: the same formulas
+// up to a few ulps, far inside the 1/255 tolerance (bench/cpu/NOTES.md, 18).
+enum class Arith { kExact, kFast };
+
 // core::lerpf: a + (b - a) * t.
 HWY_INLINE VF lerp(VF a, VF b, VF t) {
   return hn::Add(a, hn::Mul(hn::Sub(b, a), t));
+}
+template <Arith A>
+HWY_INLINE VF mix(VF a, VF b, VF t) {
+  if constexpr (A == Arith::kFast) return hn::MulAdd(hn::Sub(b, a), t, a);
+  return lerp(a, b, t);
 }
 
 struct V3 {
@@ -65,7 +79,8 @@ HWY_INLINE Cell cellAt(const MarchInputs& in, VF px, VF py, VF pz) {
   return c;
 }
 
-// The four rows of the cell, x-interpolated; the order of DenseGrid::sample.
+// The four rows of the cell, x-interpolated; the order of DenseGrid::sample. Exact: values
+// times the type's scale, as the reference reads them; fast: as stored.
 struct CellRows {
   VF q00[4], q10[4], q01[4],
       q11[4];             // quads of rows (y, z), (y + 1, z), (y, z + 1), (y + 1, z + 1)
@@ -77,32 +92,49 @@ struct CellRows {
 // The layout's row reader for this frame.
 template <class L>
 HWY_INLINE L rowsOf(const MarchInputs& in) {
-  return L{hn::Set(DI(), in.yBytes), in.voxels, hn::Set(DF(), in.scale)};
+  return L{hn::Set(DI(), in.yBytes), in.voxels};
 }
 
-template <class L, bool kQuads>
+// Stored values to the reference's units (exact), where the reference sampler converts them.
+template <Arith A, class... V>
+HWY_INLINE void toSampleUnits(const MarchInputs& in, V&... v) {
+  if constexpr (A == Arith::kExact) {
+    const VF s = hn::Set(DF(), in.scale);
+    ((v = hn::Mul(v, s)), ...);
+  }
+}
+template <Arith A>
+HWY_INLINE void quadToSampleUnits(const MarchInputs& in, VF q[4]) {
+  toSampleUnits<A>(in, q[0], q[1], q[2], q[3]);
+}
+
+template <class L, bool kQuads, Arith A>
 HWY_INLINE void readCell(const MarchInputs& in, const Cell& c, CellRows& r) {
   const L rows = rowsOf<L>(in);
   const VI o1 = hn::Add(c.off, hn::Set(DI(), in.zBytes));
   if (kQuads) {
     rows.faceQuads(c.off, r.q00, r.q10);
     rows.faceQuads(o1, r.q01, r.q11);
-    r.r00 = lerp(r.q00[1], r.q00[2], c.wx);
-    r.r10 = lerp(r.q10[1], r.q10[2], c.wx);
-    r.r01 = lerp(r.q01[1], r.q01[2], c.wx);
-    r.r11 = lerp(r.q11[1], r.q11[2], c.wx);
+    for (VF* q : {r.q00, r.q10, r.q01, r.q11})
+      quadToSampleUnits<A>(in, q);
+    r.r00 = mix<A>(r.q00[1], r.q00[2], c.wx);
+    r.r10 = mix<A>(r.q10[1], r.q10[2], c.wx);
+    r.r01 = mix<A>(r.q01[1], r.q01[2], c.wx);
+    r.r11 = mix<A>(r.q11[1], r.q11[2], c.wx);
   } else {
     VF a0, b0, a1, b1;
     rows.face(c.off, a0, b0, a1, b1);
-    r.r00 = lerp(a0, b0, c.wx);
-    r.r10 = lerp(a1, b1, c.wx);
+    toSampleUnits<A>(in, a0, b0, a1, b1);
+    r.r00 = mix<A>(a0, b0, c.wx);
+    r.r10 = mix<A>(a1, b1, c.wx);
     rows.face(o1, a0, b0, a1, b1);
-    r.r01 = lerp(a0, b0, c.wx);
-    r.r11 = lerp(a1, b1, c.wx);
+    toSampleUnits<A>(in, a0, b0, a1, b1);
+    r.r01 = mix<A>(a0, b0, c.wx);
+    r.r11 = mix<A>(a1, b1, c.wx);
   }
-  r.y0 = lerp(r.r00, r.r10, c.wy);
-  r.y1 = lerp(r.r01, r.r11, c.wy);
-  r.value = lerp(r.y0, r.y1, c.wz);
+  r.y0 = mix<A>(r.r00, r.r10, c.wy);
+  r.y1 = mix<A>(r.r01, r.r11, c.wy);
+  r.value = mix<A>(r.y0, r.y1, c.wz);
 }
 
 // p + 1 on an axis may round up to the next integer (then its weight is exactly 0 and only the
@@ -125,7 +157,8 @@ HWY_INLINE VF minusOne(VF p) {
 // core::centralGradient: six trilinear samples one voxel apart, from the cell's quads and eight
 // more rows; each S(p +- e) interpolated exactly as DenseGrid::sample interpolates it.
 template <class L>
-HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) {
+HWY_INLINE V3 exactGradient(const MarchInputs& in, const Cell& c, const CellRows& r) {
+  constexpr Arith kE = Arith::kExact;
   const L rows = rowsOf<L>(in);
   const VI dz = hn::Set(DI(), in.zBytes);
   // x: rows of the cell; S(p + ex) from voxels x + 1, x + 2 (or x + 2 alone), S(p - ex) from
@@ -144,12 +177,16 @@ HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) 
   VF a, b;
   const VI o1 = hn::Add(c.off, dz);
   rows.rowBelow(c.off, a, b);
+  toSampleUnits<kE>(in, a, b);
   const VF ym0 = lerp(a, b, c.wx);
   rows.rowTwoAbove(c.off, a, b);
+  toSampleUnits<kE>(in, a, b);
   const VF yp0 = lerp(a, b, c.wx);
   rows.rowBelow(o1, a, b);
+  toSampleUnits<kE>(in, a, b);
   const VF ym1 = lerp(a, b, c.wx);
   rows.rowTwoAbove(o1, a, b);
+  toSampleUnits<kE>(in, a, b);
   const VF yp1 = lerp(a, b, c.wx);
   const PlusOne yq = plusOne(c.py, c.fy);
   const VF syp = lerp(lerp(hn::IfThenElse(yq.shifted, yp0, r.r10), yp0, yq.w),
@@ -159,8 +196,10 @@ HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) 
   // z: the faces at z - 1 and z + 2.
   VF a1, b1;
   rows.face(hn::Sub(c.off, dz), a, b, a1, b1);
+  toSampleUnits<kE>(in, a, b, a1, b1);
   const VF zm0 = lerp(a, b, c.wx), zm1 = lerp(a1, b1, c.wx);
   rows.face(hn::Add(o1, dz), a, b, a1, b1);
+  toSampleUnits<kE>(in, a, b, a1, b1);
   const VF zp0 = lerp(a, b, c.wx), zp1 = lerp(a1, b1, c.wx);
   const PlusOne zq = plusOne(c.pz, c.fz);
   const VF zUp = lerp(zp0, zp1, c.wy);
@@ -174,20 +213,70 @@ HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) 
             hn::Mul(hn::Mul(hn::Sub(szp, szm), hn::Set(DF(), is.z)), half)};
 }
 
+// The same gradient for kFast: S(p + e) - S(p - e) = sum of w_corner (v(corner + e) -
+// v(corner - e)) over the cell's corners (p +- e has p's weights), so each axis is one trilinear
+// interpolation of eight differences; rows x-interpolated first, as lerps commute with them.
+// In stored units; in.storedGradientScale carries 0.5 / spacing x the type's scale.
+template <class L>
+HWY_INLINE V3 cornerGradient(const MarchInputs& in, const Cell& c, const CellRows& r) {
+  constexpr Arith kF = Arith::kFast;
+  const L rows = rowsOf<L>(in);
+  const VI dz = hn::Set(DI(), in.zBytes), o1 = hn::Add(c.off, dz);
+  auto rowDx = [&](const VF* q) { return mix<kF>(hn::Sub(q[2], q[0]), hn::Sub(q[3], q[1]), c.wx); };
+  const VF gx = mix<kF>(mix<kF>(rowDx(r.q00), rowDx(r.q10), c.wy),
+                        mix<kF>(rowDx(r.q01), rowDx(r.q11), c.wy), c.wz);
+  VF a, b, a1, b1;
+  auto rowAt = [&](VF p, VF q) { return mix<kF>(p, q, c.wx); };
+  rows.rowBelow(c.off, a, b);
+  const VF ym0 = rowAt(a, b);
+  rows.rowTwoAbove(c.off, a, b);
+  const VF yp0 = rowAt(a, b);
+  rows.rowBelow(o1, a, b);
+  const VF ym1 = rowAt(a, b);
+  rows.rowTwoAbove(o1, a, b);
+  const VF yp1 = rowAt(a, b);
+  const VF gy = mix<kF>(mix<kF>(hn::Sub(r.r10, ym0), hn::Sub(yp0, r.r00), c.wy),
+                        mix<kF>(hn::Sub(r.r11, ym1), hn::Sub(yp1, r.r01), c.wy), c.wz);
+  rows.face(hn::Sub(c.off, dz), a, b, a1, b1);
+  const VF zm0 = rowAt(a, b), zm1 = rowAt(a1, b1);
+  rows.face(hn::Add(o1, dz), a, b, a1, b1);
+  const VF zp0 = rowAt(a, b), zp1 = rowAt(a1, b1);
+  const VF gz = mix<kF>(mix<kF>(hn::Sub(r.r01, zm0), hn::Sub(r.r11, zm1), c.wy),
+                        mix<kF>(hn::Sub(zp0, r.r00), hn::Sub(zp1, r.r10), c.wy), c.wz);
+  const core::Vec3 k = in.storedGradientScale;
+  return V3{hn::Mul(gx, hn::Set(DF(), k.x)), hn::Mul(gy, hn::Set(DF(), k.y)),
+            hn::Mul(gz, hn::Set(DF(), k.z))};
+}
+
+template <class L, Arith A>
+HWY_INLINE V3 gradient(const MarchInputs& in, const Cell& c, const CellRows& r) {
+  if constexpr (A == Arith::kFast) return cornerGradient<L>(in, c, r);
+  return exactGradient<L>(in, c, r);
+}
+
 // core::normalizeScalar then core::lookupTable's index and fraction.
 struct TableAt {
   VI i4;  // 4 * entry index (floats into the Vec4 table; bytes into the 32-bit tables)
   VF f;
 };
+template <Arith A = Arith::kExact>
 HWY_INLINE TableAt tableAt(const MarchInputs& in, VF v) {
   const DF df;
   const DI di;
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   const core::MarchParams& m = in.march;
-  VF s = hn::Min(
-      hn::Max(hn::Mul(hn::Sub(v, hn::Set(df, m.windowLo)), hn::Set(df, m.windowInvWidth)), zero),
-      one);
-  const VF x = hn::Mul(hn::Min(hn::Max(s, zero), one), hn::Set(df, float(in.tableSize - 1)));
+  VF x;
+  if constexpr (A == Arith::kFast) {  // ((v scale - lo) invWidth) (size - 1) as one v a + b
+    x = hn::Min(hn::Max(hn::MulAdd(v, hn::Set(df, in.storedToTable.scale),
+                                   hn::Set(df, in.storedToTable.offset)),
+                        zero),
+                hn::Set(df, float(in.tableSize - 1)));
+  } else {
+    VF s = hn::Min(
+        hn::Max(hn::Mul(hn::Sub(v, hn::Set(df, m.windowLo)), hn::Set(df, m.windowInvWidth)), zero),
+        one);
+    x = hn::Mul(hn::Min(hn::Max(s, zero), one), hn::Set(df, float(in.tableSize - 1)));
+  }
   const VI i = hn::Min(truncInRange(x), hn::Set(di, in.tableSize - 2));
   return TableAt{hn::ShiftLeft<2>(i), hn::Sub(x, hn::ConvertTo(df, i))};
 }
@@ -218,21 +307,33 @@ HWY_INLINE VF tableChannel(const MarchInputs& in, const TableAt& at, int channel
 }
 
 // The premultiplied rgb at the lookup from the packed colours (PackedColours): each entry's
-// straight colour times its exact alpha, then lerped as core::lookupTable lerps.
+// straight colour times its exact alpha, then lerped as core::lookupTable lerps (kFast: by the
+// two weights (1 - f) alpha_a and f alpha_b).
+template <Arith A>
 HWY_INLINE V3 tableColour(const MarchInputs& in, const TableAt& at, const EntryPair& alpha) {
   const DF df;
   const DI di;
   VU wa, wb;
   gatherPair(in.packedRgb, at.i4, wa, wb);  // i4 = 4 i: the byte offset of entry i
   const VU m11 = hn::Set(DU(), 0x7FFu);
-  const VF a = hn::Mul(alpha.a, hn::Set(df, 1.0f / 2047.0f));
-  const VF b = hn::Mul(alpha.b, hn::Set(df, 1.0f / 2047.0f));
   auto code = [&](VU w, int c) {
     const VU q = c == 0 ? hn::And(w, m11)
                         : (c == 1 ? hn::And(hn::ShiftRight<11>(w), m11) : hn::ShiftRight<22>(w));
     return hn::ConvertTo(df, hn::BitCast(di, q));
   };
+  const VF unit = hn::Set(df, 1.0f / 2047.0f);
   const VF twice = hn::Set(df, 2047.0f / 1023.0f);  // blue has half the codes
+  if constexpr (A == Arith::kFast) {
+    const VF ka = hn::Mul(hn::Mul(alpha.a, hn::Sub(hn::Set(df, 1.0f), at.f)), unit);
+    const VF kb = hn::Mul(hn::Mul(alpha.b, at.f), unit);
+    auto channel = [&](int c, VF wA, VF wB) {
+      return hn::MulAdd(code(wb, c), wB, hn::Mul(code(wa, c), wA));
+    };
+    return V3{channel(0, ka, kb), channel(1, ka, kb),
+              channel(2, hn::Mul(ka, twice), hn::Mul(kb, twice))};
+  }
+  const VF a = hn::Mul(alpha.a, unit);
+  const VF b = hn::Mul(alpha.b, unit);
   return V3{
       lerp(hn::Mul(code(wa, 0), a), hn::Mul(code(wb, 0), b), at.f),
       lerp(hn::Mul(code(wa, 1), a), hn::Mul(code(wb, 1), b), at.f),
@@ -279,6 +380,42 @@ HWY_INLINE V3 blinnPhong(const MarchInputs& in, V3 c, VF alpha, const V3& grad, 
   return V3{hn::IfThenElse(flat, hn::Mul(c.x, kFlat), hn::Add(hn::Mul(c.x, k), sa)),
             hn::IfThenElse(flat, hn::Mul(c.y, kFlat), hn::Add(hn::Mul(c.y, k), sa)),
             hn::IfThenElse(flat, hn::Mul(c.z, kFlat), hn::Add(hn::Mul(c.z, k), sa))};
+}
+
+// core::blinnPhong for kFast, the same terms without forming the normal: n = +-g / |g| (the sign
+// that faces the eye, as the reference flips it), so n . v = (g . v) s with s = +-1 / |g| (a
+// reciprocal square root and one Newton step); n . h raised by squaring, its zero kept by the
+// lit test on the diffuse term alone (nh = 0 gives 0 for any positive exponent).
+HWY_INLINE V3 blinnPhongFast(const MarchInputs& in, V3 c, VF alpha, const V3& grad, const V3& toEye,
+                             const V3& toLight, const V3& half) {
+  const DF df;
+  const core::ShadingParams& sp = in.march.shading;
+  const VF zero = hn::Zero(df);
+  auto dotFma = [](const V3& a, const V3& b) {
+    return hn::MulAdd(a.z, b.z, hn::MulAdd(a.y, b.y, hn::Mul(a.x, b.x)));
+  };
+  const VF g2 = dotFma(grad, grad);
+  const MF flat = hn::Lt(g2, hn::Set(df, sp.minGradient * sp.minGradient));
+  const VF r0 = hn::ApproximateReciprocalSqrt(g2);  // Newton: r (1.5 - 0.5 g2 r^2)
+  const VF r = hn::Mul(
+      r0, hn::NegMulAdd(hn::Mul(hn::Set(df, 0.5f), g2), hn::Mul(r0, r0), hn::Set(df, 1.5f)));
+  const VF s = hn::IfThenElse(hn::Gt(dotFma(grad, toEye), zero), r, hn::Neg(r));
+  const VF diff = hn::Max(hn::Mul(dotFma(grad, toLight), s), zero);
+  const VF nh = hn::Max(hn::Mul(dotFma(grad, half), s), zero);
+  const VF spec = hn::IfThenElseZero(hn::Gt(diff, zero), specularPower(nh, sp.shininess));
+  const VF k = hn::MulAdd(hn::Set(df, sp.diffuse), diff, hn::Set(df, sp.ambient));
+  const VF sa = hn::Mul(hn::Mul(hn::Set(df, sp.specular), spec), alpha);
+  const VF kFlat = hn::Set(df, sp.ambient + sp.diffuse);
+  return V3{hn::IfThenElse(flat, hn::Mul(c.x, kFlat), hn::MulAdd(c.x, k, sa)),
+            hn::IfThenElse(flat, hn::Mul(c.y, kFlat), hn::MulAdd(c.y, k, sa)),
+            hn::IfThenElse(flat, hn::Mul(c.z, kFlat), hn::MulAdd(c.z, k, sa))};
+}
+
+template <Arith A>
+HWY_INLINE V3 shade(const MarchInputs& in, V3 c, VF alpha, const V3& grad, const V3& toEye,
+                    const V3& toLight, const V3& half) {
+  if constexpr (A == Arith::kFast) return blinnPhongFast(in, c, alpha, grad, toEye, toLight, half);
+  return blinnPhong(in, c, alpha, grad, toEye, toLight, half);
 }
 
 }  // namespace volcast::cpu::HWY_NAMESPACE

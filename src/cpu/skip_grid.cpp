@@ -29,6 +29,28 @@ void SkipGrid::build(const accel::MinMaxOctree& tree, const accel::OpacityRangeT
       skippable += level == 0;
     }
   }
+  markCoarsestLevels();
+}
+
+// Bits 2-3 of each skippable leaf: the coarsest level up to which every node holding it is
+// skippable (each node's range holds its children's, so the levels above a needed node are
+// needed too and the first needed level ends the run).
+void SkipGrid::markCoarsestLevels() {
+  const core::Int3 d = dims[0];
+  for (int z = 0; z < d.z; ++z) {
+    for (int y = 0; y < d.y; ++y) {
+      for (int x = 0; x < d.x; ++x) {
+        uint8_t& leaf = cls[0][(size_t(z) * d.y + y) * d.x + x];
+        if (leaf == kNeeded) continue;
+        int coarsest = 0;
+        for (int l = 1; l < levels && coarsest == l - 1; ++l) {
+          const core::Int3 n = dims[l];
+          if (cls[l][(size_t(z >> l) * n.y + (y >> l)) * n.x + (x >> l)] != kNeeded) coarsest = l;
+        }
+        leaf = uint8_t(leaf | (coarsest << kCoarsestShift));
+      }
+    }
+  }
 }
 
 }  // namespace volcast::cpu
