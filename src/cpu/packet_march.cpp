@@ -126,7 +126,7 @@ HWY_INLINE void nodeSlab(VI node, VI side, VI last, VF o, VF invD, VF delta, VF&
 // below every visible value, so the visible maximum (or the background) is unchanged; iso: they
 // lie on the side of the iso value of the lane's previous sample (checked), so no crossing is
 // among them, and the lane's previous sample becomes the last of them with that side.
-// level: per lane, that coarsest level (SkipGrid's bits 2-3 of the leaf). A level's node count
+// level: per lane, that coarsest level (SkipGrid's bits 2-4 of the leaf). A level's node count
 // per axis is ceil(leaves / 2^level), so its last index is (leaves - 1) >> level.
 HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const VI leaf[3], VI level, VF t,
                       MF act, int k) {

@@ -32,7 +32,7 @@ void SkipGrid::build(const accel::MinMaxOctree& tree, const accel::OpacityRangeT
   markCoarsestLevels();
 }
 
-// Bits 2-3 of each skippable leaf: the coarsest level up to which every node holding it is
+// Bits 2-4 of each skippable leaf: the coarsest level up to which every node holding it is
 // skippable (each node's range holds its children's, so the levels above a needed node are
 // needed too and the first needed level ends the run).
 void SkipGrid::markCoarsestLevels() {

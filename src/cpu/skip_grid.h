@@ -11,7 +11,7 @@
 // holds them (MinMaxOctree), so the class of that leaf is the class of the sample. The same holds
 // for the octree's coarser levels (a node's range is the union of its leaves'), which the grid
 // keeps up to kLevels: a packet in a large empty node jumps over all of it at once. A leaf's byte
-// also holds, in bits 2-3, the coarsest level whose node around it is not kNeeded either (0:
+// also holds, in bits 2-4, the coarsest level whose node around it is not kNeeded either (0:
 // the leaf alone), so that a jump reads one byte per lane (0 stays "needed").
 #pragma once
 
@@ -26,7 +26,7 @@ namespace volcast::cpu {
 
 struct SkipGrid {
   static constexpr uint8_t kNeeded = 0, kSkipBelow = 1, kSkipAbove = 2;
-  static constexpr int kLevels = 3;
+  static constexpr int kLevels = 6;
   static constexpr uint8_t kClassMask = 3;  // the class bits of a leaf's byte
   static constexpr int kCoarsestShift = 2;  // where the leaf's coarsest empty level sits
   // Per level (0: the leaves), x-fastest over the nodes, plus 3 bytes for 32-bit loads.
