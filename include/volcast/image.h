@@ -11,6 +11,13 @@
 
 namespace volcast {
 
+namespace detail {
+// Image's pixel storage: large blocks are recycled between Images of the same size
+// (src/model/image_storage.cpp), so that a renderer's new frame touches no fresh pages.
+void* allocateImageBytes(std::size_t bytes);
+void releaseImageBytes(void* p, std::size_t bytes) noexcept;
+}  // namespace detail
+
 class Image {
  public:
   struct Uninitialised {};
@@ -34,13 +41,21 @@ class Image {
   std::size_t floatCount() const noexcept { return rgba_.size(); }
 
  private:
-  // Default-initialises (leaves floats unset) where std::allocator would zero them.
+  // Default-initialises (leaves floats unset) where std::allocator would zero them; storage
+  // from detail::allocateImageBytes.
   template <class T>
   struct NoInit : std::allocator<T> {
     template <class U>
     struct rebind {
       using other = NoInit<U>;
     };
+    NoInit() = default;
+    template <class U>
+    NoInit(const NoInit<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+      return static_cast<T*>(detail::allocateImageBytes(n * sizeof(T)));
+    }
+    void deallocate(T* p, std::size_t n) noexcept { detail::releaseImageBytes(p, n * sizeof(T)); }
     template <class U>
     void construct(U* p) noexcept {
       ::new (static_cast<void*>(p)) U;
