@@ -81,13 +81,9 @@ class TileRenderer {
         counts.steps += uint64_t(st.steps);
         counts.samples += uint64_t(st.samples);
         counts.skipped += uint64_t(st.skipped);
-        for (int j = 0; j < m;) {  // runs of lanes on one image row: one copy each
-          int run = 1;
-          while (j + run < m && py[j + run] == py[j])
-            ++run;
+        for (int j = 0; j < m; ++j) {  // fixed-size copies: a variable one is a `rep movs`
           std::memcpy(rgba_ + (size_t(py[j]) * g.imageWidth + px[j]) * 4, st.rgba + 4 * j,
-                      sizeof(float) * 4 * size_t(run));
-          j += run;
+                      sizeof(float) * 4);
         }
       }
     }

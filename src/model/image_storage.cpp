@@ -1,6 +1,6 @@
-// Recycled pixel storage for Image. A renderer returns a new Image every frame, and a fresh
-// multi-megabyte allocation is fresh pages that the kernel zeroes on first touch: 2-3 % of a
-// 512^2 frame of the CPU fast path (bench/cpu/NOTES.md, 18). Blocks of 1 MiB or more go back
+// Recycled pixel storage for Image. A renderer returns a new Image every frame, and an
+// allocation above glibc's mmap threshold is fresh pages that the kernel zeroes on first touch
+// (2048^2: 16 k page faults a frame, bench/cpu/NOTES.md, 18). Blocks of 1 MiB or more go back
 // to a small cache when an Image dies and are handed out again for the same size; at most
 // kKept blocks are held (a few frames' worth), the rest are freed.
 #include <array>
