@@ -384,8 +384,7 @@ HWY_INLINE V3 blinnPhong(const MarchInputs& in, V3 c, VF alpha, const V3& grad, 
 
 // core::blinnPhong for kFast, the same terms without forming the normal: n = +-g / |g| (the sign
 // that faces the eye, as the reference flips it), so n . v = (g . v) s with s = +-1 / |g| (a
-// reciprocal square root and one Newton step); n . h raised by squaring, its zero kept by the
-// lit test on the diffuse term alone (nh = 0 gives 0 for any positive exponent).
+// reciprocal square root and one Newton step); n . h raised as blinnPhong raises it.
 HWY_INLINE V3 blinnPhongFast(const MarchInputs& in, V3 c, VF alpha, const V3& grad, const V3& toEye,
                              const V3& toLight, const V3& half) {
   const DF df;
@@ -402,7 +401,9 @@ HWY_INLINE V3 blinnPhongFast(const MarchInputs& in, V3 c, VF alpha, const V3& gr
   const VF s = hn::IfThenElse(hn::Gt(dotFma(grad, toEye), zero), r, hn::Neg(r));
   const VF diff = hn::Max(hn::Mul(dotFma(grad, toLight), s), zero);
   const VF nh = hn::Max(hn::Mul(dotFma(grad, half), s), zero);
-  const VF spec = hn::IfThenElseZero(hn::Gt(diff, zero), specularPower(nh, sp.shininess));
+  const MF lit = hn::And(hn::Gt(diff, zero), hn::Gt(nh, zero));  // exp/log needs nh > 0
+  const VF spec = hn::IfThenElseZero(
+      lit, specularPower(hn::IfThenElse(lit, nh, hn::Set(df, 1.0f)), sp.shininess));
   const VF k = hn::MulAdd(hn::Set(df, sp.diffuse), diff, hn::Set(df, sp.ambient));
   const VF sa = hn::Mul(hn::Mul(hn::Set(df, sp.specular), spec), alpha);
   const VF kFlat = hn::Set(df, sp.ambient + sp.diffuse);
