@@ -63,8 +63,8 @@ struct MarchInputs {
   const uint32_t* packedRgb = nullptr;  // PackedColours::words
   const float* alpha = nullptr;         // PackedColours::alpha
   // DVR: a value outside [visibleLo, visibleHi] has zero opacity (OpacityRangeTable's thresholds,
-  // conservative), so its table lookup can be left out; the full range when unknown.
-  // In stored units (DVR's arithmetic: packet_sample-inl.h, Arith::kFast).
+  // conservative), so its table lookup can be left out; the full range when unknown. In stored
+  // units, as DVR's arithmetic samples (packet_sample-inl.h, Arith::kFast).
   float visibleLo = -3.0e38f, visibleHi = 3.0e38f;
   // DVR's table position from a stored value, v * scale + offset (the window, the type's scale
   // and the table's size folded), and its gradient's factor 0.5 / spacing x the type's scale.

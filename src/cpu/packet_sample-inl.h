@@ -32,10 +32,16 @@ enum class Arith { kExact, kFast };
 HWY_INLINE VF lerp(VF a, VF b, VF t) {
   return hn::Add(a, hn::Mul(hn::Sub(b, a), t));
 }
+// a b + c: fused for kFast; two roundings, as the reference's a * b + c, for kExact.
+template <Arith A>
+HWY_INLINE VF mulAdd(VF a, VF b, VF c) {
+  if constexpr (A == Arith::kFast) return hn::MulAdd(a, b, c);
+  return hn::Add(hn::Mul(a, b), c);
+}
+// core::lerpf in either arithmetic (kExact: lerp's a + (b - a) t; the sum is commutative).
 template <Arith A>
 HWY_INLINE VF mix(VF a, VF b, VF t) {
-  if constexpr (A == Arith::kFast) return hn::MulAdd(hn::Sub(b, a), t, a);
-  return lerp(a, b, t);
+  return mulAdd<A>(hn::Sub(b, a), t, a);
 }
 
 struct V3 {
@@ -44,6 +50,9 @@ struct V3 {
 // core::dot: (a.x * b.x + a.y * b.y) + a.z * b.z.
 HWY_INLINE VF dot(const V3& a, const V3& b) {
   return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
+}
+HWY_INLINE VF dotFast(const V3& a, const V3& b) {  // kFast
+  return hn::MulAdd(a.z, b.z, hn::MulAdd(a.y, b.y, hn::Mul(a.x, b.x)));
 }
 
 // Where a packet samples: the cell floor(p) (clamped to [-1, n - 1] per axis, which the apron
@@ -103,10 +112,6 @@ HWY_INLINE void toSampleUnits(const MarchInputs& in, V&... v) {
     ((v = hn::Mul(v, s)), ...);
   }
 }
-template <Arith A>
-HWY_INLINE void quadToSampleUnits(const MarchInputs& in, VF q[4]) {
-  toSampleUnits<A>(in, q[0], q[1], q[2], q[3]);
-}
 
 template <class L, bool kQuads, Arith A>
 HWY_INLINE void readCell(const MarchInputs& in, const Cell& c, CellRows& r) {
@@ -116,7 +121,7 @@ HWY_INLINE void readCell(const MarchInputs& in, const Cell& c, CellRows& r) {
     rows.faceQuads(c.off, r.q00, r.q10);
     rows.faceQuads(o1, r.q01, r.q11);
     for (VF* q : {r.q00, r.q10, r.q01, r.q11})
-      quadToSampleUnits<A>(in, q);
+      toSampleUnits<A>(in, q[0], q[1], q[2], q[3]);
     r.r00 = mix<A>(r.q00[1], r.q00[2], c.wx);
     r.r10 = mix<A>(r.q10[1], r.q10[2], c.wx);
     r.r01 = mix<A>(r.q01[1], r.q01[2], c.wx);
@@ -355,6 +360,25 @@ HWY_INLINE VF specularPower(VF x, float e) {
   return result;
 }
 
+// The end of core::blinnPhong from n . l (diff) and n . h (nh), both clamped at 0: the specular
+// term where both are positive (exp/log of powf needs nh > 0), then ambient + diffuse (flat:
+// without the normal's diffuse) and specular.
+template <Arith A>
+HWY_INLINE V3 litColour(const core::ShadingParams& sp, const V3& c, VF alpha, MF flat, VF diff,
+                        VF nh) {
+  const DF df;
+  const VF zero = hn::Zero(df);
+  const MF lit = hn::And(hn::Gt(diff, zero), hn::Gt(nh, zero));
+  const VF safe = hn::IfThenElse(lit, nh, hn::Set(df, 1.0f));
+  const VF spec = hn::IfThenElseZero(lit, specularPower(safe, sp.shininess));
+  const VF k = mulAdd<A>(hn::Set(df, sp.diffuse), diff, hn::Set(df, sp.ambient));
+  const VF sa = hn::Mul(hn::Mul(hn::Set(df, sp.specular), spec), alpha);
+  const VF kFlat = hn::Set(df, sp.ambient + sp.diffuse);
+  return V3{hn::IfThenElse(flat, hn::Mul(c.x, kFlat), mulAdd<A>(c.x, k, sa)),
+            hn::IfThenElse(flat, hn::Mul(c.y, kFlat), mulAdd<A>(c.y, k, sa)),
+            hn::IfThenElse(flat, hn::Mul(c.z, kFlat), mulAdd<A>(c.z, k, sa))};
+}
+
 // core::blinnPhong (two-sided; flat regions get ambient + diffuse).
 HWY_INLINE V3 blinnPhong(const MarchInputs& in, V3 c, VF alpha, const V3& grad, const V3& toEye,
                          const V3& toLight, const V3& half) {
@@ -370,16 +394,7 @@ HWY_INLINE V3 blinnPhong(const MarchInputs& in, V3 c, VF alpha, const V3& grad, 
          hn::IfThenElse(back, hn::Neg(n.z), n.z)};
   const VF diff = hn::Max(dot(n, toLight), zero);
   const VF nh = hn::Max(dot(n, half), zero);
-  const MF lit = hn::And(hn::Gt(diff, zero), hn::Gt(nh, zero));
-  const VF safe = hn::IfThenElse(lit, nh, hn::Set(df, 1.0f));
-  const VF pw = specularPower(safe, sp.shininess);
-  const VF spec = hn::IfThenElseZero(lit, pw);
-  const VF k = hn::Add(hn::Set(df, sp.ambient), hn::Mul(hn::Set(df, sp.diffuse), diff));
-  const VF sa = hn::Mul(hn::Mul(hn::Set(df, sp.specular), spec), alpha);
-  const VF kFlat = hn::Set(df, sp.ambient + sp.diffuse);
-  return V3{hn::IfThenElse(flat, hn::Mul(c.x, kFlat), hn::Add(hn::Mul(c.x, k), sa)),
-            hn::IfThenElse(flat, hn::Mul(c.y, kFlat), hn::Add(hn::Mul(c.y, k), sa)),
-            hn::IfThenElse(flat, hn::Mul(c.z, kFlat), hn::Add(hn::Mul(c.z, k), sa))};
+  return litColour<Arith::kExact>(sp, c, alpha, flat, diff, nh);
 }
 
 // core::blinnPhong for kFast, the same terms without forming the normal: n = +-g / |g| (the sign
@@ -390,26 +405,15 @@ HWY_INLINE V3 blinnPhongFast(const MarchInputs& in, V3 c, VF alpha, const V3& gr
   const DF df;
   const core::ShadingParams& sp = in.march.shading;
   const VF zero = hn::Zero(df);
-  auto dotFma = [](const V3& a, const V3& b) {
-    return hn::MulAdd(a.z, b.z, hn::MulAdd(a.y, b.y, hn::Mul(a.x, b.x)));
-  };
-  const VF g2 = dotFma(grad, grad);
+  const VF g2 = dotFast(grad, grad);
   const MF flat = hn::Lt(g2, hn::Set(df, sp.minGradient * sp.minGradient));
   const VF r0 = hn::ApproximateReciprocalSqrt(g2);  // Newton: r (1.5 - 0.5 g2 r^2)
   const VF r = hn::Mul(
       r0, hn::NegMulAdd(hn::Mul(hn::Set(df, 0.5f), g2), hn::Mul(r0, r0), hn::Set(df, 1.5f)));
-  const VF s = hn::IfThenElse(hn::Gt(dotFma(grad, toEye), zero), r, hn::Neg(r));
-  const VF diff = hn::Max(hn::Mul(dotFma(grad, toLight), s), zero);
-  const VF nh = hn::Max(hn::Mul(dotFma(grad, half), s), zero);
-  const MF lit = hn::And(hn::Gt(diff, zero), hn::Gt(nh, zero));  // exp/log needs nh > 0
-  const VF spec = hn::IfThenElseZero(
-      lit, specularPower(hn::IfThenElse(lit, nh, hn::Set(df, 1.0f)), sp.shininess));
-  const VF k = hn::MulAdd(hn::Set(df, sp.diffuse), diff, hn::Set(df, sp.ambient));
-  const VF sa = hn::Mul(hn::Mul(hn::Set(df, sp.specular), spec), alpha);
-  const VF kFlat = hn::Set(df, sp.ambient + sp.diffuse);
-  return V3{hn::IfThenElse(flat, hn::Mul(c.x, kFlat), hn::MulAdd(c.x, k, sa)),
-            hn::IfThenElse(flat, hn::Mul(c.y, kFlat), hn::MulAdd(c.y, k, sa)),
-            hn::IfThenElse(flat, hn::Mul(c.z, kFlat), hn::MulAdd(c.z, k, sa))};
+  const VF s = hn::IfThenElse(hn::Gt(dotFast(grad, toEye), zero), r, hn::Neg(r));
+  const VF diff = hn::Max(hn::Mul(dotFast(grad, toLight), s), zero);
+  const VF nh = hn::Max(hn::Mul(dotFast(grad, half), s), zero);
+  return litColour<Arith::kFast>(sp, c, alpha, flat, diff, nh);
 }
 
 template <Arith A>
