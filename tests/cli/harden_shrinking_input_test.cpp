@@ -49,7 +49,10 @@ TEST(HardenShrinkingInput, TruncatedWhileRenderingWithoutMmapNeverCrashes) {
 TEST(HardenShrinkingInput, TruncatedWhileRenderingWithMmapIsExit2NamingTheFile) {
   TempDir dir;
   const std::string raw = writeVolume(dir);
-  std::vector<std::string> args{"render", raw, "--mmap", "-o", dir.file("a.png")};
+  // The reference path samples the mapped volume itself for the whole render; the fast path
+  // reads it only while copying it into its padded layout, which can end before the truncation.
+  std::vector<std::string> args{"render",    raw,  "--mmap",         "--cpu-path",
+                                "reference", "-o", dir.file("a.png")};
   args.insert(args.end(), kSlowRender.begin(), kSlowRender.end());
   harden::Child child(args, dir);
   while (child.running() && !maps(child.pid(), raw))
