@@ -14,6 +14,8 @@
 #include <memory>
 #include <mutex>
 
+#include "core/composite.h"
+#include "cpu/box_footprint.h"
 #include "volcast/error.h"
 
 namespace volcast::cpu {
@@ -44,7 +46,13 @@ struct TileCounts {
 class TileRenderer {
  public:
   TileRenderer(const FastFrame& ff, const MarchInputs& in, float* rgba)
-      : f_(*ff.frame), in_(in), rgba_(rgba), kernel_(packetKernel()), wl_(ff.worklist) {}
+      : f_(*ff.frame),
+        in_(in),
+        rgba_(rgba),
+        kernel_(packetKernel()),
+        wl_(ff.worklist),
+        footprint_(boxFootprint(f_)),
+        background_(core::overBackground(core::Vec4{0, 0, 0, 0}, f_.background)) {}
 
   void render(int tile, TileCounts& counts) const {
     const core::TileGeometry& g = f_.tiles;
@@ -56,6 +64,10 @@ class TileRenderer {
       const int region = tile * rpt + local;
       const core::PixelRect p = g.regionPixels(region);
       if (p.empty()) continue;
+      if (!overlaps(p, footprint_)) {  // every ray misses the box: the march's background
+        fillBackground(p);
+        continue;
+      }
       const core::RaySegment* segs = &whole_;
       int count = 1;
       if (wl_) {
@@ -90,11 +102,20 @@ class TileRenderer {
   }
 
  private:
+  void fillBackground(const core::PixelRect& p) const {
+    for (int y = p.y0; y < p.y1; ++y)
+      for (int x = p.x0; x < p.x1; ++x)
+        std::memcpy(rgba_ + (size_t(y) * f_.tiles.imageWidth + x) * 4, &background_,
+                    sizeof(float) * 4);
+  }
+
   const core::FrameParams& f_;
   const MarchInputs& in_;
   float* rgba_;
   const PacketKernel& kernel_;
   const core::WorklistView* wl_;
+  core::PixelRect footprint_;              // outside it no ray meets the box (boxFootprint)
+  core::Vec4 background_;                  // what the march writes for a ray that misses
   core::RaySegment whole_{0.0f, 3.0e38f};  // no lists: each ray's whole box interval
 };
 
