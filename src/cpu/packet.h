@@ -17,6 +17,8 @@ inline constexpr int kMaxLanes = 16;
 struct alignas(64) PacketRays {
   alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes];  // index-space ray
   alignas(64) float dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
+  alignas(64) float idx[kMaxLanes], idy[kMaxLanes], idz[kMaxLanes];  // 1 / d (the slab test's)
+  // Shading only (DVR and iso with shading on; left unset otherwise):
   alignas(64) float ex[kMaxLanes], ey[kMaxLanes], ez[kMaxLanes];  // to the eye (-world dir)
   alignas(64) float lx[kMaxLanes], ly[kMaxLanes], lz[kMaxLanes];  // to the light
   alignas(64) float hx[kMaxLanes], hy[kMaxLanes], hz[kMaxLanes];  // Blinn-Phong half vector

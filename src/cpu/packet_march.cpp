@@ -45,26 +45,29 @@ struct Lanes {
   MF live;
 };
 
-HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt) {
+HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt, bool shading) {
   const DF df;
   Lanes l;
   l.o = V3{hn::Load(df, r.ox), hn::Load(df, r.oy), hn::Load(df, r.oz)};
   l.d = V3{hn::Load(df, r.dx), hn::Load(df, r.dy), hn::Load(df, r.dz)};
-  l.toEye = V3{hn::Load(df, r.ex), hn::Load(df, r.ey), hn::Load(df, r.ez)};
-  l.toLight = V3{hn::Load(df, r.lx), hn::Load(df, r.ly), hn::Load(df, r.lz)};
-  l.half = V3{hn::Load(df, r.hx), hn::Load(df, r.hy), hn::Load(df, r.hz)};
+  if (shading) {
+    l.toEye = V3{hn::Load(df, r.ex), hn::Load(df, r.ey), hn::Load(df, r.ez)};
+    l.toLight = V3{hn::Load(df, r.lx), hn::Load(df, r.ly), hn::Load(df, r.lz)};
+    l.half = V3{hn::Load(df, r.hx), hn::Load(df, r.hy), hn::Load(df, r.hz)};
+  }
   l.t0 = hn::Load(df, r.t0);
   l.t1 = hn::Load(df, r.t1);
   l.tBase = hn::Load(df, r.tBase);
   l.delta = hn::Load(df, r.delta);
   l.dt = hn::Set(df, dt);
   l.invDt = hn::Set(df, 1.0f / dt);
-  const VF one = hn::Set(df, 1.0f);
-  // 1 / d clamped to +-1e30: finite, so that the slab test of skipping needs no case for an axis
-  // the ray does not move along (0 x invD stays 0; bounds stay below 3.4e38).
+  // 1 / d (setupPacket's) clamped to +-1e30: finite, so that the slab test of skipping needs no
+  // case for an axis the ray does not move along (0 x invD stays 0; bounds stay below 3.4e38).
   const VF big = hn::Set(df, 1.0e30f);
-  auto inverse = [&](VF d) { return hn::Min(hn::Max(hn::Div(one, d), hn::Neg(big)), big); };
-  l.invD = V3{inverse(l.d.x), inverse(l.d.y), inverse(l.d.z)};
+  auto clamped = [&](const float* inv) {
+    return hn::Min(hn::Max(hn::Load(df, inv), hn::Neg(big)), big);
+  };
+  l.invD = V3{clamped(r.idx), clamped(r.idy), clamped(r.idz)};
   l.live = toF(hn::Ne(hn::Load(DI(), r.live), hn::Zero(DI())));
   return l;
 }
@@ -205,7 +208,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   const DF df;
   const DI di;
   const core::MarchParams& m = in.march;
-  const Lanes l = loadLanes(rays, m.dt);
+  const Lanes l = loadLanes(rays, m.dt, m.shading.enabled && kKind != kMip);
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   const VF iso = hn::Set(df, m.isoValue), term = hn::Set(df, m.termination);
   VF ar = zero, ag = zero, ab = zero, aa = zero;

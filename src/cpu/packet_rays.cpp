@@ -50,8 +50,8 @@ HWY_INLINE V3 normalized(const V3& a) {
 }
 
 // core::intersect against box within [0, 3e38], one axis; sets miss where the reference returns
-// the empty interval.
-HWY_INLINE void slabAxis(VF o, VF d, float lo, float hi, VF& t0, VF& t1, MF& miss) {
+// the empty interval. Returns 1 / d.
+HWY_INLINE VF slabAxis(VF o, VF d, float lo, float hi, VF& t0, VF& t1, MF& miss) {
   const DF df;
   const VF inv = hn::Div(hn::Set(df, 1.0f), d);
   const VF ta = hn::Mul(hn::Sub(hn::Set(df, lo), o), inv);
@@ -63,6 +63,7 @@ HWY_INLINE void slabAxis(VF o, VF d, float lo, float hi, VF& t0, VF& t1, MF& mis
   const VF near = sel(swap, tb, ta), far = sel(swap, ta, tb);
   t0 = sel(nan, t0, maxOf(t0, near));
   t1 = sel(nan, t1, minOf(t1, far));
+  return inv;
 }
 
 // core::pixelJitter.
@@ -113,15 +114,13 @@ void setupPacket(const core::FrameParams& f, const int32_t* px, const int32_t* p
   VF t0 = hn::Zero(df), t1 = hn::Set(df, 3.0e38f);
   MF miss = hn::FirstN(df, 0);
   const core::Aabb& b = f.march.box;
-  slabAxis(io.x, id.x, b.lo.x, b.hi.x, t0, t1, miss);
-  slabAxis(io.y, id.y, b.lo.y, b.hi.y, t0, t1, miss);
-  slabAxis(io.z, id.z, b.lo.z, b.hi.z, t0, t1, miss);
+  hn::Store(slabAxis(io.x, id.x, b.lo.x, b.hi.x, t0, t1, miss), df, r.idx);
+  hn::Store(slabAxis(io.y, id.y, b.lo.y, b.hi.y, t0, t1, miss), df, r.idy);
+  hn::Store(slabAxis(io.z, id.z, b.lo.z, b.hi.z, t0, t1, miss), df, r.idz);
   t0 = sel(miss, one, t0);
   t1 = sel(miss, hn::Zero(df), t1);
   const VF tBase =
       f.jitter ? hn::Mul(jitterOf(xi, yi, f.jitterSeed), hn::Set(df, f.march.dt)) : hn::Zero(df);
-  const V3 toLight = f.march.headlight ? toEye : splat(f.march.lightDir);
-  const V3 h = normalized(add(toEye, toLight));
   const float allowance = 1e-3f + 1e-5f * float(std::max({f.dims.x, f.dims.y, f.dims.z}));
   const VF m = hn::Max(hn::Max(hn::Abs(io.x), hn::Abs(io.y)), hn::Abs(io.z));
   const MF live = hn::And(hn::FirstN(df, size_t(count)), hn::Le(t0, t1));
@@ -131,15 +130,19 @@ void setupPacket(const core::FrameParams& f, const int32_t* px, const int32_t* p
   hn::Store(id.x, df, r.dx);
   hn::Store(id.y, df, r.dy);
   hn::Store(id.z, df, r.dz);
-  hn::Store(toEye.x, df, r.ex);
-  hn::Store(toEye.y, df, r.ey);
-  hn::Store(toEye.z, df, r.ez);
-  hn::Store(toLight.x, df, r.lx);
-  hn::Store(toLight.y, df, r.ly);
-  hn::Store(toLight.z, df, r.lz);
-  hn::Store(h.x, df, r.hx);
-  hn::Store(h.y, df, r.hy);
-  hn::Store(h.z, df, r.hz);
+  if (f.march.shading.enabled && f.march.mode != core::Mode::Mip) {  // MIP never shades
+    const V3 toLight = f.march.headlight ? toEye : splat(f.march.lightDir);
+    const V3 h = normalized(add(toEye, toLight));
+    hn::Store(toEye.x, df, r.ex);
+    hn::Store(toEye.y, df, r.ey);
+    hn::Store(toEye.z, df, r.ez);
+    hn::Store(toLight.x, df, r.lx);
+    hn::Store(toLight.y, df, r.ly);
+    hn::Store(toLight.z, df, r.lz);
+    hn::Store(h.x, df, r.hx);
+    hn::Store(h.y, df, r.hy);
+    hn::Store(h.z, df, r.hz);
+  }
   hn::Store(t0, df, r.t0);
   hn::Store(t1, df, r.t1);
   hn::Store(tBase, df, r.tBase);
