@@ -138,10 +138,15 @@ def time_config(reader, args, mode, threads, step):
         png.SetFileName(f'{args.png}vtk-{mode}-t{threads}-s{step}.png')
         png.SetInputConnection(grab.GetOutputPort())
         png.Write()
+    threads_used = mapper.GetNumberOfThreads()
+    # Close this window's X connection before the next config opens one: left to the garbage
+    # collector, VTK 9.1 under xvfb at times lost the X server at the next window
+    # ("bad X server connection", 2026-12-18).
+    win.Finalize()
     return dict(mode=mode, threads=threads, step=step, reps=args.reps, warmup=args.warmup,
                 wall_ms_median=statistics.median(wall), wall_ms_all=wall,
                 draw_ms_median=statistics.median(draw), draw_ms_all=draw,
-                threads_used=mapper.GetNumberOfThreads())
+                threads_used=threads_used)
 
 
 def main():
