@@ -30,20 +30,31 @@ mkdir -p "$OUT"
   echo "vtk: $(/usr/bin/python3 -c 'from vtkmodules.vtkCommonCore import vtkVersion; print(vtkVersion.GetVTKVersion())' 2>/dev/null)"
 } > "$OUT/machine.txt"
 "$BUILD/bin/bench_cpu_peer_bench" --write-raw "$OUT/gaussian256.raw"
-# VTK under xvfb once lost its X connection mid-run ("bad X server connection", 2026-12-18):
-# a failed VTK run is retried once.
-vtk_run() {
-  xvfb-run -a -n 147 -s "-screen 0 1024x768x24" /usr/bin/python3 bench/cpu/vtk_peer.py \
-    --raw "$OUT/gaussian256.raw" --modes "$1" --steps $STEPS --threads $THREADS \
-    --reps "$REPS" --json "$2" 2>&1 | grep -v "^$" | tee -a "$OUT/vtk.log"
-  [ -s "$2" ]
+# VTK 9.1 under xvfb at times loses its X server when a process opens its second render window
+# ("bad X server connection", MIP, 2026-12-18, even with each window finalized): every config
+# runs in a process of its own (and is retried once); a config that still fails is left out of
+# the ratio, and the run goes on.
+vtk_run() { # MODE ROUND
+  local t s f
+  for t in ${THREADS//,/ }; do
+    for s in ${STEPS//,/ }; do
+      f="$OUT/vtk-$1-r$2-t$t-s$s.json"
+      for attempt in 1 2; do
+        xvfb-run -a -n 147 -s "-screen 0 1024x768x24" /usr/bin/python3 bench/cpu/vtk_peer.py \
+          --raw "$OUT/gaussian256.raw" --modes "$1" --steps "$s" --threads "$t" \
+          --reps "$REPS" --json "$f" 2>&1 | grep -v "^$" | tee -a "$OUT/vtk.log" || true
+        [ -s "$f" ] && break
+        echo "vtk $1 threads $t step $s: attempt $attempt failed" | tee -a "$OUT/vtk.log"
+      done
+    done
+  done
 }
 for round in $(seq "$ROUNDS"); do
   paths=fast
   [ "$round" = 1 ] && paths=fast,reference
   for mode in ${MODES//,/ }; do
     echo "== round $round: $mode ($(uptime | sed 's/.*load/load/'))"
-    vtk_run "$mode" "$OUT/vtk-$mode-r$round.json" || vtk_run "$mode" "$OUT/vtk-$mode-r$round.json"
+    vtk_run "$mode" "$round"
     "$BUILD/bin/bench_cpu_peer_bench" --raw "$OUT/gaussian256.raw" --modes "$mode" --steps $STEPS \
       --threads $THREADS --paths "$paths" --ess conservative --reps "$REPS" \
       --json "$OUT/volcast-$mode-r$round.json" | tee -a "$OUT/volcast.log"
