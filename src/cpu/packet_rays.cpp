@@ -37,6 +37,12 @@ HWY_INLINE V3 splat(core::Vec3 v) {
 HWY_INLINE V3 add(const V3& a, const V3& b) {
   return V3{hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)};
 }
+HWY_INLINE void store(const V3& v, float* x, float* y, float* z) {
+  const DF df;
+  hn::Store(v.x, df, x);
+  hn::Store(v.y, df, y);
+  hn::Store(v.z, df, z);
+}
 HWY_INLINE V3 scale(const V3& a, VF s) {
   return V3{hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)};
 }
@@ -124,24 +130,13 @@ void setupPacket(const core::FrameParams& f, const int32_t* px, const int32_t* p
   const float allowance = 1e-3f + 1e-5f * float(std::max({f.dims.x, f.dims.y, f.dims.z}));
   const VF m = hn::Max(hn::Max(hn::Abs(io.x), hn::Abs(io.y)), hn::Abs(io.z));
   const MF live = hn::And(hn::FirstN(df, size_t(count)), hn::Le(t0, t1));
-  hn::Store(io.x, df, r.ox);
-  hn::Store(io.y, df, r.oy);
-  hn::Store(io.z, df, r.oz);
-  hn::Store(id.x, df, r.dx);
-  hn::Store(id.y, df, r.dy);
-  hn::Store(id.z, df, r.dz);
+  store(io, r.ox, r.oy, r.oz);
+  store(id, r.dx, r.dy, r.dz);
   if (f.march.shading.enabled && f.march.mode != core::Mode::Mip) {  // MIP never shades
     const V3 toLight = f.march.headlight ? toEye : splat(f.march.lightDir);
-    const V3 h = normalized(add(toEye, toLight));
-    hn::Store(toEye.x, df, r.ex);
-    hn::Store(toEye.y, df, r.ey);
-    hn::Store(toEye.z, df, r.ez);
-    hn::Store(toLight.x, df, r.lx);
-    hn::Store(toLight.y, df, r.ly);
-    hn::Store(toLight.z, df, r.lz);
-    hn::Store(h.x, df, r.hx);
-    hn::Store(h.y, df, r.hy);
-    hn::Store(h.z, df, r.hz);
+    store(toEye, r.ex, r.ey, r.ez);
+    store(toLight, r.lx, r.ly, r.lz);
+    store(normalized(add(toEye, toLight)), r.hx, r.hy, r.hz);
   }
   hn::Store(t0, df, r.t0);
   hn::Store(t1, df, r.t1);
