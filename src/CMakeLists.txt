@@ -107,11 +107,10 @@ add_library(volcast_animate STATIC ${VOLCAST_ANIMATE_SOURCES})
 target_link_libraries(volcast_animate PUBLIC volcast_model PRIVATE nlohmann_json::nlohmann_json
                       volcast_warnings)
 target_link_libraries(volcast_api PUBLIC volcast_animate)
-# dist: data-parallel rendering (docs/distributed.md). The plan (k-d split, parts, layers, the
-# camera's matrices) needs no MPI and is unit-tested alone; MPI and IceT come with VOLCAST_WITH_MPI,
+# dist: data-parallel rendering (docs/distributed.md). The plan (k-d split, parts, layers; the
+# camera's matrices are model/screen_projection) needs no MPI and is unit-tested alone; MPI and IceT come with VOLCAST_WITH_MPI,
 # else the public API (volcast/distributed.h) says the build has no MPI.
-add_library(volcast_dist_plan STATIC dist/kd_split.cpp dist/part_box.cpp dist/layers.cpp
-            dist/screen_projection.cpp)
+add_library(volcast_dist_plan STATIC dist/kd_split.cpp dist/part_box.cpp dist/layers.cpp)
 target_link_libraries(volcast_dist_plan PUBLIC volcast_model volcast_core
                       PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
 set(VOLCAST_DIST_SOURCES dist/distributed_common.cpp)

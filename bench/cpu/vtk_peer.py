@@ -139,9 +139,9 @@ def time_config(reader, args, mode, threads, step):
         png.SetInputConnection(grab.GetOutputPort())
         png.Write()
     threads_used = mapper.GetNumberOfThreads()
-    # Close this window's X connection before the next config opens one: left to the garbage
-    # collector, VTK 9.1 under xvfb at times lost the X server at the next window
-    # ("bad X server connection", 2026-12-18).
+    # Close this window's X connection before the next config opens one. Not enough alone: VTK
+    # 9.1 under xvfb still lost the X server at a second window at times ("bad X server
+    # connection", 2026-12-18), so cpu_vs_vtk.sh runs each config in a process of its own.
     win.Finalize()
     return dict(mode=mode, threads=threads, step=step, reps=args.reps, warmup=args.warmup,
                 wall_ms_median=statistics.median(wall), wall_ms_all=wall,

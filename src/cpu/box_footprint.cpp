@@ -4,63 +4,36 @@
 #include <array>
 #include <cmath>
 
+#include "model/screen_projection.h"
+
 namespace volcast::cpu {
-
-namespace {
-
-using D3 = std::array<double, 3>;
-
-D3 d3(core::Vec3 v) {
-  return {v.x, v.y, v.z};
-}
-double det(const D3& a, const D3& b, const D3& c) {
-  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-         a[2] * (b[0] * c[1] - b[1] * c[0]);
-}
-
-// v = l forward + m right + n up (Cramer's rule): generateRay's rays are forward + right a +
-// up b (perspective: a point is on the ray of (a, b) = (m, n) / l; orthographic: of (m, n)).
-bool solve(const core::CameraFrame& c, const D3& v, double& l, double& m, double& n) {
-  const D3 f = d3(c.forward), r = d3(c.right), u = d3(c.up);
-  const double d = det(f, r, u);
-  if (!(std::abs(d) > 1e-12)) return false;
-  l = det(v, r, u) / d;
-  m = det(f, v, u) / d;
-  n = det(f, r, v) / d;
-  return true;
-}
-
-}  // namespace
 
 core::PixelRect boxFootprint(const core::FrameParams& f) {
   const core::CameraFrame& c = f.camera;
   const core::PixelRect whole{0, 0, c.width, c.height};
-  const double scale = c.orthographic ? double(c.orthoHalfHeight) : double(c.tanHalfFovY);
-  if (!(scale > 0) || !(c.aspect > 0)) return whole;
   const core::Aabb& b = f.march.box;
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (int corner = 0; corner < 8; ++corner) {
-    const double ix = corner & 1 ? b.hi.x : b.lo.x, iy = corner & 2 ? b.hi.y : b.lo.y,
-                 iz = corner & 4 ? b.hi.z : b.lo.z;
+  std::array<std::array<double, 3>, 8> corners;
+  double reach = 0;
+  for (int i = 0; i < 8; ++i) {
     // Index space to world: the inverse of toIndexSpace's (p - origin) * invSpacing.
-    const D3 v{f.volumeOrigin.x + ix / f.invSpacing.x - c.eye.x,
-               f.volumeOrigin.y + iy / f.invSpacing.y - c.eye.y,
-               f.volumeOrigin.z + iz / f.invSpacing.z - c.eye.z};
-    double l, m, n;
-    if (!solve(c, v, l, m, n)) return whole;
-    if (!c.orthographic) {
-      if (!(l > 1e-6 * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))) return whole;
-      m /= l;
-      n /= l;
-    }
-    // generateRay: sx = (2 px / width - 1) aspect, sy = 1 - 2 py / height, px = x + 0.5.
-    const double px = (m / scale / c.aspect + 1) * 0.5 * c.width - 0.5;
-    const double py = (1 - n / scale) * 0.5 * c.height - 0.5;
+    const core::Vec3 p{i & 1 ? b.hi.x : b.lo.x, i & 2 ? b.hi.y : b.lo.y, i & 4 ? b.hi.z : b.lo.z};
+    corners[size_t(i)] = {f.volumeOrigin.x + p.x / double(f.invSpacing.x),
+                          f.volumeOrigin.y + p.y / double(f.invSpacing.y),
+                          f.volumeOrigin.z + p.z / double(f.invSpacing.z)};
+    reach =
+        std::max(reach, std::hypot(corners[size_t(i)][0] - c.eye.x, corners[size_t(i)][1] - c.eye.y,
+                                   corners[size_t(i)][2] - c.eye.z));
+  }
+  const ScreenProjection sp = screenProjection(c, reach);
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const auto& w : corners) {
+    double px, py;  // generateRay's image coordinates: pixel x's centre is at x + 0.5
+    if (!projectToPixel(sp, w, px, py, c.width, c.height)) return whole;  // behind the eye
     if (!std::isfinite(px) || !std::isfinite(py)) return whole;
-    x0 = std::min(x0, px);
-    x1 = std::max(x1, px);
-    y0 = std::min(y0, py);
-    y1 = std::max(y1, py);
+    x0 = std::min(x0, px - 0.5);
+    x1 = std::max(x1, px - 0.5);
+    y0 = std::min(y0, py - 0.5);
+    y1 = std::max(y1, py - 0.5);
   }
   constexpr double kMargin = 1.0;  // pixels; float rounding of the rays is ~1e-4 pixel
   auto lo = [](double v, int n) {

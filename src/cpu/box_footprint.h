@@ -1,9 +1,9 @@
 // The pixels whose rays can meet the volume's box: a rectangle around the box's eight corners
-// as the camera projects them, widened by a pixel. Every pixel outside it misses the box (its ray
-// gets the empty interval of core::intersect), so the fast path writes the background there
-// without setting up or marching its rays. Conservative: where the projection is not safe (a
-// corner at or behind the eye's plane of a perspective camera, a non-finite value) it is the
-// whole image.
+// as the camera projects them (model/screen_projection.h), widened by a pixel. Every pixel outside
+// it misses the box (its ray gets the empty interval of core::intersect), so the fast path writes
+// the background there without setting up or marching its rays. Conservative: where the projection
+// is not safe (a corner behind the projection's near plane, a non-finite value) it is the whole
+// image.
 #pragma once
 
 #include "core/frame.h"

@@ -18,7 +18,7 @@ struct alignas(64) PacketRays {
   alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes];  // index-space ray
   alignas(64) float dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
   alignas(64) float idx[kMaxLanes], idy[kMaxLanes], idz[kMaxLanes];  // 1 / d (the slab test's)
-  // Shading only (DVR and iso with shading on; left unset otherwise):
+  // Shading only (marchShades; left unset otherwise):
   alignas(64) float ex[kMaxLanes], ey[kMaxLanes], ez[kMaxLanes];  // to the eye (-world dir)
   alignas(64) float lx[kMaxLanes], ly[kMaxLanes], lz[kMaxLanes];  // to the light
   alignas(64) float hx[kMaxLanes], hy[kMaxLanes], hz[kMaxLanes];  // Blinn-Phong half vector
@@ -27,6 +27,11 @@ struct alignas(64) PacketRays {
   alignas(64) float delta[kMaxLanes];  // index-space rounding allowance of skipping
   alignas(64) int32_t live[kMaxLanes];
 };
+
+// Whether a frame's samples are shaded: DVR and iso with shading on (MIP never shades).
+inline bool marchShades(const core::MarchParams& m) {
+  return m.shading.enabled && m.mode != core::Mode::Mip;
+}
 
 // What the march leaves per lane: the pixel (core::finishRay over the background).
 struct alignas(64) PacketState {

@@ -208,7 +208,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   const DF df;
   const DI di;
   const core::MarchParams& m = in.march;
-  const Lanes l = loadLanes(rays, m.dt, m.shading.enabled && kKind != kMip);
+  const Lanes l = loadLanes(rays, m.dt, marchShades(m));
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   const VF iso = hn::Set(df, m.isoValue), term = hn::Set(df, m.termination);
   VF ar = zero, ag = zero, ab = zero, aa = zero;

@@ -132,7 +132,7 @@ void setupPacket(const core::FrameParams& f, const int32_t* px, const int32_t* p
   const MF live = hn::And(hn::FirstN(df, size_t(count)), hn::Le(t0, t1));
   store(io, r.ox, r.oy, r.oz);
   store(id, r.dx, r.dy, r.dz);
-  if (f.march.shading.enabled && f.march.mode != core::Mode::Mip) {  // MIP never shades
+  if (marchShades(f.march)) {
     const V3 toLight = f.march.headlight ? toEye : splat(f.march.lightDir);
     store(toEye, r.ex, r.ey, r.ez);
     store(toLight, r.lx, r.ly, r.lz);

@@ -127,7 +127,7 @@ Image DistributedRenderer::render(const Camera& camera, const TransferFunction& 
   req.mode = o.mode;
   req.order = dist::visibilityOrder(s_->decomposition, toIndex(cf.eye, v, false),
                                     toIndex(cf.forward, v, true), cf.orthographic != 0);
-  req.projection = dist::screenProjection(cf, reachOf(cf, v));
+  req.projection = screenProjection(cf, reachOf(cf, v));
   boundsOf(req, cf, v, o);
   // One rank: its layer is the composite (IceT would only copy it).
   const dist::CompositeResult cr =

@@ -12,7 +12,7 @@
 #include <IceT.h>
 
 #include "dist/mpi_session_impl.h"
-#include "dist/screen_projection.h"
+#include "model/screen_projection.h"
 #include "volcast/image.h"
 #include "volcast/render_options.h"
 

@@ -74,26 +74,16 @@ Bounds fineHits(const core::FrameParams& f) {
   return b;
 }
 
-// The pixels whose reference rays meet the box, as a bounding rectangle (empty if none).
-core::PixelRect hitPixels(const core::FrameParams& f, const core::PixelRect& footprint,
-                          int& hitsOutside) {
-  core::PixelRect hit{f.camera.width, f.camera.height, 0, 0};
-  hitsOutside = 0;
-  for (int y = 0; y < f.camera.height; ++y) {
-    for (int x = 0; x < f.camera.width; ++x) {
-      if (core::isEmpty(core::setupPixelRay(f, x, y).box)) continue;
-      hit = {std::min(hit.x0, x), std::min(hit.y0, y), std::max(hit.x1, x + 1),
-             std::max(hit.y1, y + 1)};
-      if (!cpu::overlaps(core::PixelRect{x, y, x + 1, y + 1}, footprint)) ++hitsOutside;
-    }
-  }
-  return hit;
-}
-
-// Whether the footprint is the whole image, after checking that no pixel outside it meets the box.
+// Whether the footprint is the whole image, after checking that no pixel outside it has a
+// reference ray that meets the box.
 bool expectSafe(const core::FrameParams& f, const core::PixelRect& fp, int i) {
   int outside = 0;
-  hitPixels(f, fp, outside);
+  for (int y = 0; y < f.camera.height; ++y) {
+    for (int x = 0; x < f.camera.width; ++x) {
+      const bool meets = !core::isEmpty(core::setupPixelRay(f, x, y).box);
+      if (meets && !cpu::overlaps(core::PixelRect{x, y, x + 1, y + 1}, fp)) ++outside;
+    }
+  }
   EXPECT_EQ(outside, 0) << "case " << i << ": " << outside << " pixels meet the box outside ["
                         << fp.x0 << ", " << fp.x1 << ") x [" << fp.y0 << ", " << fp.y1 << ")";
   return fp.x0 == 0 && fp.y0 == 0 && fp.x1 == f.camera.width && fp.y1 == f.camera.height;

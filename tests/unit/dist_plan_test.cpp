@@ -7,8 +7,8 @@
 
 #include "dist/kd_split.h"
 #include "dist/part_box.h"
-#include "dist/screen_projection.h"
 #include "model/frame_setup.h"
+#include "model/screen_projection.h"
 #include "test_seed.h"
 
 namespace volcast {
@@ -106,13 +106,13 @@ TEST(DistPlan, CameraMatricesPutPointsOnTheirPixels) {
     cam.orthoHeight = 12.0f;
     const int w = 64, h = 48;
     const core::CameraFrame c = makeCameraFrame(cam, w, h);
-    const dist::ScreenProjection p = dist::screenProjection(c, 100.0);
+    const ScreenProjection p = screenProjection(c, 100.0);
     for (int i = 0; i < 100; ++i) {
       const float px = u(rng) * w, py = u(rng) * h, t = 1.0f + 50.0f * u(rng);
       const core::Ray ray = core::generateRay(c, px, py);
       const core::Vec3 q = core::pointAt(ray, t);
       double x = 0, y = 0;
-      ASSERT_TRUE(dist::projectToPixel(p, {q.x, q.y, q.z}, x, y, w, h));
+      ASSERT_TRUE(projectToPixel(p, {q.x, q.y, q.z}, x, y, w, h));
       EXPECT_NEAR(x, px, 1e-3);
       EXPECT_NEAR(y, py, 1e-3);
     }

@@ -1,6 +1,6 @@
-#include "dist/screen_projection.h"
+#include "model/screen_projection.h"
 
-namespace volcast::dist {
+namespace volcast {
 
 namespace {
 
@@ -63,4 +63,4 @@ bool projectToPixel(const ScreenProjection& p, const std::array<double, 3>& w, d
   return true;
 }
 
-}  // namespace volcast::dist
+}  // namespace volcast

@@ -1,13 +1,14 @@
 // The camera as OpenGL-style matrices, for IceT to find the pixels a brick can cover
-// (icetBoundingBox + the projection): column-major, world -> eye -> clip space, with the image's
-// row 0 at the top (y flipped), so that IceT's viewport rows are volcast's rows. MPI-free.
+// (icetBoundingBox + the projection) and for the CPU fast path's box footprint: column-major, world
+// -> eye -> clip space, with the image's row 0 at the top (y flipped), so that IceT's viewport rows
+// are volcast's rows. MPI-free.
 #pragma once
 
 #include <array>
 
 #include "core/camera_frame.h"
 
-namespace volcast::dist {
+namespace volcast {
 
 struct ScreenProjection {
   std::array<double, 16> modelview{}, projection{};
@@ -22,4 +23,4 @@ ScreenProjection screenProjection(const core::CameraFrame& camera, double reach)
 bool projectToPixel(const ScreenProjection& p, const std::array<double, 3>& world, double& px,
                     double& py, int width, int height);
 
-}  // namespace volcast::dist
+}  // namespace volcast
