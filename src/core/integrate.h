@@ -56,29 +56,44 @@ VOLCAST_HDI Vec4 shadeSample(const Sampler& s, const Classifier&, const MarchPar
   return make4(c.x, c.y, c.z, rgba.w);
 }
 
-// Find the crossing of the iso value between lattice points ta (value va) and tb by bisection.
+// Where the straight line through (ta, va) and (tb, vb) meets the iso value, kept in [ta, tb].
+// Ending the bisection with this makes the hit continuous in the sampled values: a bisection step
+// that went the other way because a value lay within rounding of the iso value (a part of a
+// split volume samples a few ulps off the single process) moves the hit by that rounding, not by
+// the final bracket.
+VOLCAST_HDI float interpolateCrossing(float ta, float va, float tb, float vb, float isoValue) {
+  const float dv = vb - va;
+  const float f = dv != 0.0f ? clampf((isoValue - va) / dv, 0.0f, 1.0f) : 0.5f;
+  return ta + f * (tb - ta);
+}
+
+// Find the crossing of the iso value between lattice points ta (value va) and tb (value vb):
+// bisection, then the linear crossing in the last bracket.
 template <class Sampler>
 VOLCAST_HDI float refineCrossing(const Sampler& s, const MarchParams& p, const Ray& idxRay,
-                                 float ta, float va, float tb) {
+                                 float ta, float va, float tb, float vb) {
   const bool aBelow = va < p.isoValue;
   for (int i = 0; i < p.bisectionSteps; ++i) {
     const float tm = 0.5f * (ta + tb);
     const float vm = s.sample(pointAt(idxRay, tm));
     if ((vm < p.isoValue) == aBelow) {
       ta = tm;
+      va = vm;
     } else {
       tb = tm;
+      vb = vm;
     }
   }
-  return 0.5f * (ta + tb);
+  return interpolateCrossing(ta, va, tb, vb, p.isoValue);
 }
 
-// The isosurface hit between lattice samples ta (value va) and tb: refined by bisection, coloured
+// The isosurface hit between lattice samples ta (value va) and tb (value vb): refined, coloured
 // by the TF at the iso value, opaque, shaded at the refined point; ends the ray.
 template <class Sampler, class Classifier>
 VOLCAST_HDI void isoHit(const Sampler& s, const Classifier& classify, const MarchParams& p,
-                        const Ray& idxRay, Vec3 toEye, float ta, float va, float tb, RayState& st) {
-  const float th = refineCrossing(s, p, idxRay, ta, va, tb);
+                        const Ray& idxRay, Vec3 toEye, float ta, float va, float tb, float vb,
+                        RayState& st) {
+  const float th = refineCrossing(s, p, idxRay, ta, va, tb, vb);
   const Vec3 ph = pointAt(idxRay, th);
   st.hitT = th;
   Vec4 rgba = classify(normalizeScalar(p.isoValue, p.windowLo, p.windowInvWidth));
@@ -117,7 +132,7 @@ VOLCAST_HDI void marchSegment(const Sampler& s, const Classifier& classify, cons
       st.maxValue = maxf(st.maxValue, v);
     } else {  // isosurface: first crossing between consecutive lattice samples
       if (st.prevK == k - 1 && (st.prevValue < p.isoValue) != (v < p.isoValue)) {
-        isoHit(s, classify, p, idxRay, toEye, t - p.dt, st.prevValue, t, st);
+        isoHit(s, classify, p, idxRay, toEye, t - p.dt, st.prevValue, t, v, st);
         break;
       }
       st.prevK = k;

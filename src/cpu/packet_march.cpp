@@ -176,12 +176,21 @@ HWY_INLINE void prefetchAhead(const MarchInputs& in, VI cellOffset, VI ahead) {
   }
 }
 
-// core::isoHit for every lane that crossed the iso value between ta (value va) and tb, all at
-// once: the same bisection (core::refineCrossing), the TF at the iso value made opaque, shaded at
-// the refined point. The reference's operations in its order, so the hit is its bit for bit.
-// Other lanes read clamped cells and are discarded by the caller.
+// core::interpolateCrossing per lane, in its operations and order.
+HWY_INLINE VF interpolateCrossing(VF ta, VF va, VF tb, VF vb, VF iso) {
+  const DF df;
+  const VF dv = hn::Sub(vb, va);
+  const VF ratio = hn::Min(hn::Max(hn::Div(hn::Sub(iso, va), dv), hn::Zero(df)), hn::Set(df, 1.0f));
+  const VF f = hn::IfThenElse(hn::Ne(dv, hn::Zero(df)), ratio, hn::Set(df, 0.5f));
+  return hn::Add(ta, hn::Mul(f, hn::Sub(tb, ta)));
+}
+
+// core::isoHit for every lane that crossed the iso value between ta (value va) and tb (value
+// vb), all at once: the same refinement (core::refineCrossing), the TF at the iso value made
+// opaque, shaded at the refined point. The reference's operations in its order, so the hit is its
+// bit for bit. Other lanes read clamped cells and are discarded by the caller.
 template <class L>
-HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb) {
+HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb, VF vb) {
   const DF df;
   const VF iso = hn::Set(df, in.march.isoValue), half = hn::Set(df, 0.5f);
   const MF aBelow = hn::Lt(va, iso);
@@ -191,12 +200,15 @@ HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb
     readCell<L, false, Arith::kExact>(in, cellAtTime(in, l, tm), r);
     const MF sameSide = hn::Not(hn::Xor(hn::Lt(r.value, iso), aBelow));
     ta = hn::IfThenElse(sameSide, tm, ta);
+    va = hn::IfThenElse(sameSide, r.value, va);
     tb = hn::IfThenElse(sameSide, tb, tm);
+    vb = hn::IfThenElse(sameSide, vb, r.value);
   }
+  const VF th = interpolateCrossing(ta, va, tb, vb, iso);
   const TableAt at = tableAt(in, iso);
   const V3 rgb{tableChannel(in, at, 0), tableChannel(in, at, 1), tableChannel(in, at, 2)};
   if (!in.march.shading.enabled) return rgb;
-  const Cell c = cellAtTime(in, l, hn::Mul(half, hn::Add(ta, tb)));
+  const Cell c = cellAtTime(in, l, th);
   readCell<L, true, Arith::kExact>(in, c, r);
   const V3 g = gradient<L, Arith::kExact>(in, c, r);
   return blinnPhong(in, rgb, hn::Set(df, 1.0f), g, l.toEye, l.toLight, l.half);
@@ -213,7 +225,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   const VF iso = hn::Set(df, m.isoValue), term = hn::Set(df, m.termination);
   VF ar = zero, ag = zero, ab = zero, aa = zero;
   VF maxV = hn::Set(df, -3.0e38f), prevV = zero;
-  VF crossTa = zero, crossVa = zero, crossTb = zero;
+  VF crossTa = zero, crossVa = zero, crossTb = zero, crossVb = zero;
   VI nextK = hn::Set(di, -2147483647), prevK = hn::Set(di, -2147483647);
   MF sampled = hn::FirstN(df, 0);  // lanes that took a sample (MIP's finish needs it)
   int64_t samples = 0, skipped = 0;
@@ -353,6 +365,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           crossTa = hn::IfThenElse(cross, hn::Sub(t, l.dt), crossTa);
           crossVa = hn::IfThenElse(cross, prevV, crossVa);
           crossTb = hn::IfThenElse(cross, t, crossTb);
+          crossVb = hn::IfThenElse(cross, v, crossVb);
           crossed = hn::Or(crossed, cross);
           done = hn::Or(done, cross);
         }
@@ -373,7 +386,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
     aa = hn::IfThenElseZero(any, tableChannel(in, at, 3));
   }
   if (kKind == kIso && !hn::AllFalse(df, crossed)) {
-    const V3 hit = isoHits<L>(in, l, crossTa, crossVa, crossTb);
+    const V3 hit = isoHits<L>(in, l, crossTa, crossVa, crossTb, crossVb);
     ar = hn::IfThenElse(crossed, hit.x, ar);
     ag = hn::IfThenElse(crossed, hit.y, ag);
     ab = hn::IfThenElse(crossed, hit.z, ab);

@@ -196,8 +196,9 @@ TEST(CoreMarch, IsosurfaceHitDepthMatchesTheAnalyticPlane) {
         const float tLast = r.tBase + kLast * s.frame.march.dt;
         if (tStar > tFirst + 1e-3f && tStar < tLast - 1e-3f) {
           ASSERT_TRUE(st.done) << "pixel " << x << "," << y << " missed the plane at t " << tStar;
-          // Eight bisection steps shrink the bracket to dt / 256.
-          EXPECT_NEAR(st.hitT, tStar, s.frame.march.dt / 256.0f + 1e-4f);
+          // Trilinear interpolation of a linear field is the field, so the linear crossing in the
+          // last bracket is the plane itself, to rounding (bisection alone: within dt / 256).
+          EXPECT_NEAR(st.hitT, tStar, 1e-5f * std::max(1.0f, std::fabs(tStar)));
           EXPECT_EQ(st.acc.w, 1.0f);
           ++hits;
         } else if (tStar < tFirst - 1e-3f || tStar > tLast + 1e-3f) {
