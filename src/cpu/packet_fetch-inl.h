@@ -61,6 +61,18 @@ HWY_INLINE void gatherPair(const uint32_t* table, VI byteOffset, VU& first, VU& 
 #if HWY_TARGET == HWY_SCALAR
   first = hn::GatherOffset(DU(), table, byteOffset);
   second = hn::GatherOffset(DU(), table, hn::Add(byteOffset, hn::Set(DI(), 4)));
+#elif HWY_TARGET == HWY_AVX2
+  // 32-bit offsets straight into vpgatherdq, the lanes ordered (0 1 4 5 | 2 3 6 7) first so that
+  // the even/odd split (vshufps per 128-bit half) comes out in lane order: one permute of the
+  // offsets instead of widening them and permuting both results.
+  const __m256i order = _mm256_permute4x64_epi64(byteOffset.raw, 0xD8);
+  const long long* base = reinterpret_cast<const long long*>(table);
+  const __m256 lo =
+      _mm256_castsi256_ps(_mm256_i32gather_epi64(base, _mm256_castsi256_si128(order), 1));
+  const __m256 hi =
+      _mm256_castsi256_ps(_mm256_i32gather_epi64(base, _mm256_extracti128_si256(order, 1), 1));
+  first = VU{_mm256_castps_si256(_mm256_shuffle_ps(lo, hi, 0x88))};
+  second = VU{_mm256_castps_si256(_mm256_shuffle_ps(lo, hi, 0xDD))};
 #else
   const hn::Half<DI> dh;
   const hn::Rebind<int64_t, decltype(dh)> d64;
