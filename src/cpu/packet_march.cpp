@@ -164,6 +164,10 @@ HWY_INLINE VI aheadBytes(const MarchInputs& in, const Lanes& l, float dt) {
                          hn::Mul(voxels(l.d.y), hn::Set(di, in.yBytes))),
                  hn::Mul(voxels(l.d.x), hn::Set(di, in.xBytes)));
 }
+// kGradient (shaded DVR): also the rows a gradient reads beyond the cell's own, the slices z - 1
+// and z + 2 and the rows y - 1 (at z) and y + 2 (at z + 1): shaded 1.28 voxels -5 %, 0.5 -1.5 %
+// (NOTES.md, 22).
+template <bool kGradient>
 HWY_INLINE void prefetchAhead(const MarchInputs& in, VI cellOffset, VI ahead) {
   const DI di;
   alignas(64) int32_t o[kMaxLanes];
@@ -171,8 +175,15 @@ HWY_INLINE void prefetchAhead(const MarchInputs& in, VI cellOffset, VI ahead) {
   const uintptr_t base = reinterpret_cast<uintptr_t>(in.voxels);
   const int last = int(hn::Lanes(di)) - 1;
   for (const int j : {0, last / 3, 2 * last / 3, last}) {
-    hwy::Prefetch(reinterpret_cast<const uint8_t*>(base + uintptr_t(int64_t(o[j]))));
-    hwy::Prefetch(reinterpret_cast<const uint8_t*>(base + uintptr_t(int64_t(o[j]) + in.zBytes)));
+    const uintptr_t at = base + uintptr_t(int64_t(o[j]));
+    hwy::Prefetch(reinterpret_cast<const uint8_t*>(at));
+    hwy::Prefetch(reinterpret_cast<const uint8_t*>(at + in.zBytes));
+    if (kGradient) {
+      hwy::Prefetch(reinterpret_cast<const uint8_t*>(at - in.zBytes));
+      hwy::Prefetch(reinterpret_cast<const uint8_t*>(at + 2 * in.zBytes));
+      hwy::Prefetch(reinterpret_cast<const uint8_t*>(at - in.yBytes));
+      hwy::Prefetch(reinterpret_cast<const uint8_t*>(at + in.yBytes + in.zBytes));
+    }
   }
 }
 
@@ -321,7 +332,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
           continue;
         }
       }
-      prefetchAhead(in, c.off, ahead);
+      prefetchAhead<kKind == kDvrShaded>(in, c.off, ahead);
       samples += int64_t(hn::CountTrue(df, act));
       if (kKind == kMip) sampled = hn::Or(sampled, act);
       ++out.steps;
