@@ -410,7 +410,13 @@ HWY_INLINE V3 blinnPhongFast(const MarchInputs& in, V3 c, VF alpha, const V3& gr
   const VF r0 = hn::ApproximateReciprocalSqrt(g2);  // Newton: r (1.5 - 0.5 g2 r^2)
   const VF r = hn::Mul(
       r0, hn::NegMulAdd(hn::Mul(hn::Set(df, 0.5f), g2), hn::Mul(r0, r0), hn::Set(df, 1.5f)));
-  const VF s = hn::IfThenElse(hn::Gt(dotFast(grad, toEye), zero), r, hn::Neg(r));
+  const VF gv = dotFast(grad, toEye);
+  if (in.march.headlight) {  // light = eye = half vector: n . l = n . h = |g . v| / |g|
+    // (Max, as below: 0 where g = 0 makes r infinite and the product NaN.)
+    const VF diff = hn::Max(hn::Mul(hn::Abs(gv), r), zero);
+    return litColour<Arith::kFast>(sp, c, alpha, flat, diff, diff);
+  }
+  const VF s = hn::IfThenElse(hn::Gt(gv, zero), r, hn::Neg(r));
   const VF diff = hn::Max(hn::Mul(dotFast(grad, toLight), s), zero);
   const VF nh = hn::Max(hn::Mul(dotFast(grad, half), s), zero);
   return litColour<Arith::kFast>(sp, c, alpha, flat, diff, nh);
