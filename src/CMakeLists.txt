@@ -108,8 +108,9 @@ target_link_libraries(volcast_animate PUBLIC volcast_model PRIVATE nlohmann_json
                       volcast_warnings)
 target_link_libraries(volcast_api PUBLIC volcast_animate)
 # dist: data-parallel rendering (docs/distributed.md). The plan (k-d split, parts, layers; the
-# camera's matrices are model/screen_projection) needs no MPI and is unit-tested alone; MPI and IceT come with VOLCAST_WITH_MPI,
-# else the public API (volcast/distributed.h) says the build has no MPI.
+# camera's matrices are model/screen_projection) needs no MPI and is unit-tested alone; MPI and
+# IceT come with VOLCAST_WITH_MPI, else the public API (volcast/distributed.h) says the build has
+# no MPI.
 add_library(volcast_dist_plan STATIC dist/kd_split.cpp dist/part_box.cpp dist/layers.cpp)
 target_link_libraries(volcast_dist_plan PUBLIC volcast_model volcast_core
                       PRIVATE OpenMP::OpenMP_CXX volcast_warnings)

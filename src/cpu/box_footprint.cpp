@@ -12,19 +12,14 @@ core::PixelRect boxFootprint(const core::FrameParams& f) {
   const core::CameraFrame& c = f.camera;
   const core::PixelRect whole{0, 0, c.width, c.height};
   const core::Aabb& b = f.march.box;
-  std::array<std::array<double, 3>, 8> corners;
-  double reach = 0;
-  for (int i = 0; i < 8; ++i) {
-    // Index space to world: the inverse of toIndexSpace's (p - origin) * invSpacing.
-    const core::Vec3 p{i & 1 ? b.hi.x : b.lo.x, i & 2 ? b.hi.y : b.lo.y, i & 4 ? b.hi.z : b.lo.z};
-    corners[size_t(i)] = {f.volumeOrigin.x + p.x / double(f.invSpacing.x),
-                          f.volumeOrigin.y + p.y / double(f.invSpacing.y),
-                          f.volumeOrigin.z + p.z / double(f.invSpacing.z)};
-    reach =
-        std::max(reach, std::hypot(corners[size_t(i)][0] - c.eye.x, corners[size_t(i)][1] - c.eye.y,
-                                   corners[size_t(i)][2] - c.eye.z));
-  }
-  const ScreenProjection sp = screenProjection(c, reach);
+  // Index space to world: the inverse of toIndexSpace's (p - origin) * invSpacing.
+  auto world = [&](core::Vec3 p) {
+    return std::array<double, 3>{f.volumeOrigin.x + p.x / double(f.invSpacing.x),
+                                 f.volumeOrigin.y + p.y / double(f.invSpacing.y),
+                                 f.volumeOrigin.z + p.z / double(f.invSpacing.z)};
+  };
+  const BoxCorners corners = boxCorners(world(b.lo), world(b.hi));
+  const ScreenProjection sp = screenProjection(c, reachOf(c, corners));
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (const auto& w : corners) {
     double px, py;  // generateRay's image coordinates: pixel x's centre is at x + 0.5

@@ -35,19 +35,13 @@ core::Vec3 toIndex(core::Vec3 world, const DistributedVolume& v, bool direction)
 
 // Farthest corner of the whole volume's box from the eye.
 double reachOf(const core::CameraFrame& c, const DistributedVolume& v) {
-  double reach = 0;
-  for (int corner = 0; corner < 8; ++corner) {
-    double d2 = 0;
-    const int64_t n[3] = {v.whole.x, v.whole.y, v.whole.z};
-    const float eye[3] = {c.eye.x, c.eye.y, c.eye.z};
-    for (int a = 0; a < 3; ++a) {
-      const double w =
-          v.origin[size_t(a)] + ((corner >> a) & 1) * double(n[a] - 1) * v.spacing[size_t(a)];
-      d2 += (w - eye[a]) * (w - eye[a]);
-    }
-    reach = std::max(reach, std::sqrt(d2));
+  std::array<double, 3> lo, hi;
+  const int64_t n[3] = {v.whole.x, v.whole.y, v.whole.z};
+  for (int a = 0; a < 3; ++a) {
+    lo[size_t(a)] = v.origin[size_t(a)];
+    hi[size_t(a)] = v.origin[size_t(a)] + double(n[a] - 1) * v.spacing[size_t(a)];
   }
-  return reach;
+  return volcast::reachOf(c, boxCorners(lo, hi));
 }
 
 // The world box this rank samples in (its cells and what a look-behind or rounding may add),

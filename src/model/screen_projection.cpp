@@ -1,5 +1,8 @@
 #include "model/screen_projection.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace volcast {
 
 namespace {
@@ -61,6 +64,26 @@ bool projectToPixel(const ScreenProjection& p, const std::array<double, 3>& w, d
   px = (clip[0] / clip[3] + 1.0) * 0.5 * width;
   py = (clip[1] / clip[3] + 1.0) * 0.5 * height;
   return true;
+}
+
+BoxCorners boxCorners(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  BoxCorners c;
+  for (int i = 0; i < 8; ++i)
+    for (int a = 0; a < 3; ++a)
+      c[size_t(i)][size_t(a)] = (i >> a) & 1 ? hi[size_t(a)] : lo[size_t(a)];
+  return c;
+}
+
+double reachOf(const core::CameraFrame& camera, const BoxCorners& corners) {
+  const double eye[3] = {camera.eye.x, camera.eye.y, camera.eye.z};
+  double reach = 0;
+  for (const auto& w : corners) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a)
+      d2 += (w[size_t(a)] - eye[a]) * (w[size_t(a)] - eye[a]);
+    reach = std::max(reach, std::sqrt(d2));
+  }
+  return reach;
 }
 
 }  // namespace volcast

@@ -18,6 +18,12 @@ struct ScreenProjection {
 // Near and far enclose everything within `reach` (world units) of the eye.
 ScreenProjection screenProjection(const core::CameraFrame& camera, double reach);
 
+// The eight corners of the world box [lo, hi] (corner i takes hi on axis a where bit a is set),
+// and the farthest of them from the eye: the reach a projection of the box needs.
+using BoxCorners = std::array<std::array<double, 3>, 8>;
+BoxCorners boxCorners(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+double reachOf(const core::CameraFrame& camera, const BoxCorners& corners);
+
 // Where a world point lands in the image, in pixels (x right, y down from the top; a pixel's
 // centre is at +0.5), through the matrices; false behind the near plane.
 bool projectToPixel(const ScreenProjection& p, const std::array<double, 3>& world, double& px,
