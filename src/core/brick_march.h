@@ -30,23 +30,29 @@ VOLCAST_HDI int apronNeeded(const MarchParams& p) {
   return p.mode == Mode::Dvr && p.shading.enabled ? 1 : 0;
 }
 
+// A ray's lattice steps as marchSegment computes them: step k samples
+// samplePoint(p, ray, tBase + k * p.dt).
+struct StepLattice {
+  const MarchParams& p;
+  const Ray& ray;
+  float tBase;
+};
+
 // Position of lattice step k, with marchSegment's arithmetic.
-VOLCAST_HDI Vec3 stepPosition(const Ray& idxRay, float tBase, float dt, int k) {
-  const float t = tBase + float(k) * dt;
-  return pointAt(idxRay, t);
+VOLCAST_HDI Vec3 stepPosition(const StepLattice& s, int k) {
+  const float t = s.tBase + float(k) * s.p.dt;
+  return samplePoint(s.p, s.ray, t);
 }
 
-VOLCAST_HDI bool stepInBrick(const BrickLayout& l, const Ray& idxRay, float tBase, float dt, int k,
-                             Int3 b) {
-  return sameBrick(brickOfPosition(l, stepPosition(idxRay, tBase, dt, k)), b);
+VOLCAST_HDI bool stepInBrick(const BrickLayout& l, const StepLattice& s, int k, Int3 b) {
+  return sameBrick(brickOfPosition(l, stepPosition(s, k)), b);
 }
 
 // Largest j in [lo, hi) with step j in b, given step lo in b and step hi not in b.
-VOLCAST_HDI int bisectBrickEnd(const BrickLayout& l, const Ray& idxRay, float tBase, float dt,
-                               Int3 b, int lo, int hi) {
+VOLCAST_HDI int bisectBrickEnd(const BrickLayout& l, const StepLattice& s, Int3 b, int lo, int hi) {
   while (hi - lo > 1) {
     const int mid = lo + (hi - lo) / 2;
-    if (stepInBrick(l, idxRay, tBase, dt, mid, b)) {
+    if (stepInBrick(l, s, mid, b)) {
       lo = mid;
     } else {
       hi = mid;
@@ -55,7 +61,8 @@ VOLCAST_HDI int bisectBrickEnd(const BrickLayout& l, const Ray& idxRay, float tB
   return lo;
 }
 
-// Parameter where the ray leaves brick b's cells (3e38 when it never does).
+// Parameter where the ray leaves brick b's cells (3e38 when it never does). r: in this volume's
+// index space.
 VOLCAST_HDI float brickExitT(const BrickLayout& l, const Ray& r, Int3 b) {
   float t = 3.0e38f;
   const float o[3] = {r.origin.x, r.origin.y, r.origin.z};
@@ -73,23 +80,24 @@ VOLCAST_HDI float brickExitT(const BrickLayout& l, const Ray& r, Int3 b) {
 }
 
 // The last step of [k, kEnd] in brick b (step k is in b).
-VOLCAST_HDI int lastStepInBrick(const BrickLayout& l, const Ray& idxRay, float tBase, float dt,
-                                Int3 b, int k, int kEnd) {
-  const float tExit = brickExitT(l, idxRay, b);
+VOLCAST_HDI int lastStepInBrick(const BrickLayout& l, const StepLattice& s, Int3 b, int k,
+                                int kEnd) {
+  // An estimate (the shifted origin may round), corrected step-exactly below.
+  const float tExit = brickExitT(l, Ray{s.ray.origin - s.p.latticeShift, s.ray.dir}, b);
   int est = kEnd;
   if (tExit < 3.0e38f) {
-    const float e = floorf((tExit - tBase) / dt);
+    const float e = floorf((tExit - s.tBase) / s.p.dt);
     est = e < float(k) ? k : (e > float(kEnd) ? kEnd : int(e));
   }
-  if (!stepInBrick(l, idxRay, tBase, dt, est, b)) {
-    return bisectBrickEnd(l, idxRay, tBase, dt, b, k, est);
+  if (!stepInBrick(l, s, est, b)) {
+    return bisectBrickEnd(l, s, b, k, est);
   }
   // The estimate is in b: gallop forward to the first step that is not.
   int lo = est, stride = 1;
   while (lo < kEnd) {
     const int hi = kEnd - lo > stride ? lo + stride : kEnd;
-    if (!stepInBrick(l, idxRay, tBase, dt, hi, b)) {
-      return bisectBrickEnd(l, idxRay, tBase, dt, b, lo, hi);
+    if (!stepInBrick(l, s, hi, b)) {
+      return bisectBrickEnd(l, s, b, lo, hi);
     }
     lo = hi;
     stride *= 2;
@@ -143,8 +151,9 @@ VOLCAST_HDI bool marchBricked(const Pool& pool, const Classifier& classify, cons
   int k = firstLatticeIndex(t0, tBase, p.dt);
   if (k < st.nextK) k = st.nextK;
   const int kEnd = lastLatticeIndex(t1, tBase, p.dt);
+  const StepLattice steps{p, idxRay, tBase};
   while (k <= kEnd) {
-    const Int3 b = brickOfPosition(l, stepPosition(idxRay, tBase, p.dt, k));
+    const Int3 b = brickOfPosition(l, stepPosition(steps, k));
     const uint32_t id = l.brickId(b);
     const uint32_t e = pool.entry(id);
     if (e == kBrickMissing) {
@@ -152,7 +161,7 @@ VOLCAST_HDI bool marchBricked(const Pool& pool, const Classifier& classify, cons
       *blocked = id;
       return false;
     }
-    const int kLast = lastStepInBrick(l, idxRay, tBase, p.dt, b, k, kEnd);
+    const int kLast = lastStepInBrick(l, steps, b, k, kEnd);
     if (e == kBrickConstant) {
       marchConstantRun(pool.constant(id), classify, p, idxRay, worldDir, tBase, k, kLast, st);
     } else {

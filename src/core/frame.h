@@ -25,7 +25,20 @@ struct FrameParams {
 };
 static_assert(std::is_trivially_copyable_v<FrameParams>);
 
-// A pixel's ray, its index-space image, its box interval and its lattice base, in one place.
+// The world position of the sample lattice's index (0,0,0): the volume's voxel (0,0,0), or for a
+// part of a larger volume the whole volume's, so that the part's index rays are the single
+// process's bit for bit (MarchParams::latticeShift moves their points into the part).
+VOLCAST_HDI Vec3 latticeOrigin(const FrameParams& f) {
+  return f.part.enabled ? f.part.wholeOrigin : f.volumeOrigin;
+}
+
+// The sampled box (MarchParams::box) on the lattice; exact, since the shift is integral.
+VOLCAST_HDI Aabb latticeBox(const MarchParams& m) {
+  return Aabb{m.box.lo + m.latticeShift, m.box.hi + m.latticeShift};
+}
+
+// A pixel's ray, its index-space image on the lattice, its box interval and its lattice base, in
+// one place.
 struct PixelRay {
   Ray world;
   Ray index;
@@ -36,8 +49,8 @@ struct PixelRay {
 VOLCAST_HDI PixelRay setupPixelRay(const FrameParams& f, int x, int y) {
   PixelRay r;
   r.world = pixelRay(f.camera, x, y);
-  r.index = toIndexSpace(r.world, f.volumeOrigin, f.invSpacing);
-  r.box = intersect(r.index, f.march.box, 0.0f, 3.0e38f);
+  r.index = toIndexSpace(r.world, latticeOrigin(f), f.invSpacing);
+  r.box = intersect(r.index, latticeBox(f.march), 0.0f, 3.0e38f);
   r.tBase = f.jitter ? pixelJitter(x, y, f.jitterSeed) * f.march.dt : 0.0f;
   if (f.part.enabled) {
     r.box = partInterval(f.part, f.march.dt, f.invSpacing, r.world, r.tBase, r.box);

@@ -25,7 +25,17 @@ struct MarchParams {
   Vec3 lightDir = {0, 0, 1};
   Vec3 invSpacing = {1, 1, 1};  // gradient in world units
   Aabb box;                     // index-space bounds of the sampled domain: [0, n - 1]
+  // The index ray is on the lattice of latticeOrigin (core/frame.h); a sample's position in this
+  // volume is its point there minus latticeShift: 0, or a part's whole-index offset
+  // (core/lattice_part.h). That subtraction of an integer from a larger position is exact, so a
+  // part reads at the single process's positions bit for bit.
+  Vec3 latticeShift = {0, 0, 0};
 };
+
+// Where lattice parameter t of the index ray samples this volume.
+VOLCAST_HDI Vec3 samplePoint(const MarchParams& p, const Ray& idxRay, float t) {
+  return pointAt(idxRay, t) - p.latticeShift;
+}
 
 struct RayState {
   Vec4 acc;  // premultiplied colour and alpha so far
@@ -75,7 +85,7 @@ VOLCAST_HDI float refineCrossing(const Sampler& s, const MarchParams& p, const R
   const bool aBelow = va < p.isoValue;
   for (int i = 0; i < p.bisectionSteps; ++i) {
     const float tm = 0.5f * (ta + tb);
-    const float vm = s.sample(pointAt(idxRay, tm));
+    const float vm = s.sample(samplePoint(p, idxRay, tm));
     if ((vm < p.isoValue) == aBelow) {
       ta = tm;
       va = vm;
@@ -94,7 +104,7 @@ VOLCAST_HDI void isoHit(const Sampler& s, const Classifier& classify, const Marc
                         const Ray& idxRay, Vec3 toEye, float ta, float va, float tb, float vb,
                         RayState& st) {
   const float th = refineCrossing(s, p, idxRay, ta, va, tb, vb);
-  const Vec3 ph = pointAt(idxRay, th);
+  const Vec3 ph = samplePoint(p, idxRay, th);
   st.hitT = th;
   Vec4 rgba = classify(normalizeScalar(p.isoValue, p.windowLo, p.windowInvWidth));
   rgba.w = 1.0f;
@@ -103,7 +113,8 @@ VOLCAST_HDI void isoHit(const Sampler& s, const Classifier& classify, const Marc
 }
 
 // March the samples of [t0, t1] (already clipped to the ray's box interval). idxRay is the ray in
-// index space with the same parameter t as the world ray whose direction is worldDir.
+// the lattice's index space (samplePoint) with the same parameter t as the world ray whose
+// direction is worldDir.
 template <class Sampler, class Classifier>
 VOLCAST_HDI void marchSegment(const Sampler& s, const Classifier& classify, const MarchParams& p,
                               const Ray& idxRay, Vec3 worldDir, float tBase, float t0, float t1,
@@ -115,7 +126,7 @@ VOLCAST_HDI void marchSegment(const Sampler& s, const Classifier& classify, cons
   const Vec3 toEye = -worldDir;
   for (; k <= kEnd; ++k) {
     const float t = tBase + float(k) * p.dt;
-    const Vec3 pos = pointAt(idxRay, t);
+    const Vec3 pos = samplePoint(p, idxRay, t);
     const float v = s.sample(pos);
     ++st.samples;
     if (p.mode == Mode::Dvr) {

@@ -39,16 +39,22 @@ HWY_INLINE MF toF(hn::Mask<DI> m) {
 
 // The lanes' rays, loaded once per packet.
 struct Lanes {
-  V3 o, d, toEye, toLight, half;
+  V3 o, d, toEye, toLight, half;  // o: on the lattice (core::samplePoint)
+  V3 shift, oNode;                // MarchParams::latticeShift; o - shift, for the skip grid
   V3 invD;  // 1 / d, clamped to +-1e30 (an axis the ray does not move along: +-1e30)
   VF t0, t1, tBase, delta, dt, invDt;
   MF live;
 };
 
-HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt, bool shading) {
+HWY_INLINE Lanes loadLanes(const PacketRays& r, const core::MarchParams& m) {
   const DF df;
+  const float dt = m.dt;
+  const bool shading = marchShades(m);
   Lanes l;
   l.o = V3{hn::Load(df, r.ox), hn::Load(df, r.oy), hn::Load(df, r.oz)};
+  const core::Vec3 s = m.latticeShift;
+  l.shift = V3{hn::Set(df, s.x), hn::Set(df, s.y), hn::Set(df, s.z)};
+  l.oNode = V3{hn::Sub(l.o.x, l.shift.x), hn::Sub(l.o.y, l.shift.y), hn::Sub(l.o.z, l.shift.z)};
   l.d = V3{hn::Load(df, r.dx), hn::Load(df, r.dy), hn::Load(df, r.dz)};
   if (shading) {
     l.toEye = V3{hn::Load(df, r.ex), hn::Load(df, r.ey), hn::Load(df, r.ez)};
@@ -72,13 +78,19 @@ HWY_INLINE Lanes loadLanes(const PacketRays& r, float dt, bool shading) {
   return l;
 }
 
-// The lanes' sample points at lattice index k: t = tBase + k dt, p = o + d t (the reference's).
+// The lanes' sample points at lattice index k: t = tBase + k dt, p = o + d t - shift (the
+// reference's core::samplePoint).
 HWY_INLINE VF timeAt(const Lanes& l, int k) {
   return hn::Add(l.tBase, hn::Mul(hn::Set(DF(), float(k)), l.dt));
 }
+// kShift: the frame is a part's (a nonzero shift). Only then are the subtractions made: on every
+// sample of a whole volume's frame they cost 2 % (unshaded DVR and MIP; NOTES.md, 24).
+template <bool kShift>
 HWY_INLINE Cell cellAtTime(const MarchInputs& in, const Lanes& l, VF t) {
-  return cellAt(in, hn::Add(l.o.x, hn::Mul(l.d.x, t)), hn::Add(l.o.y, hn::Mul(l.d.y, t)),
-                hn::Add(l.o.z, hn::Mul(l.d.z, t)));
+  const V3 p{hn::Add(l.o.x, hn::Mul(l.d.x, t)), hn::Add(l.o.y, hn::Mul(l.d.y, t)),
+             hn::Add(l.o.z, hn::Mul(l.d.z, t))};
+  if constexpr (!kShift) return cellAt(in, p.x, p.y, p.z);
+  return cellAt(in, hn::Sub(p.x, l.shift.x), hn::Sub(p.y, l.shift.y), hn::Sub(p.z, l.shift.z));
 }
 
 // A leaf's byte (SkipGrid::cls[0]: its class and coarsest empty level), by 32-bit gathers.
@@ -137,7 +149,7 @@ HWY_INLINE int skipTo(const MarchInputs& in, const Lanes& l, const VI leaf[3], V
   const DI di;
   const VI side = hn::Add(level, hn::Set(di, in.skipShift));
   VF enter = hn::Set(df, -3.0e38f), exit = hn::Set(df, 3.0e38f);
-  const VF o[3] = {l.o.x, l.o.y, l.o.z}, inv[3] = {l.invD.x, l.invD.y, l.invD.z};
+  const VF o[3] = {l.oNode.x, l.oNode.y, l.oNode.z}, inv[3] = {l.invD.x, l.invD.y, l.invD.z};
   for (int a = 0; a < 3; ++a) {
     const VI last = hn::Set(di, (&in.skipDims.x)[a] - 1) >> level;
     nodeSlab((leaf[a] >> level), side, last, o[a], inv[a], l.delta, enter, exit);
@@ -200,7 +212,7 @@ HWY_INLINE VF interpolateCrossing(VF ta, VF va, VF tb, VF vb, VF iso) {
 // vb), all at once: the same refinement (core::refineCrossing), the TF at the iso value made
 // opaque, shaded at the refined point. The reference's operations in its order, so the hit is its
 // bit for bit. Other lanes read clamped cells and are discarded by the caller.
-template <class L>
+template <class L, bool kShift>
 HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb, VF vb) {
   const DF df;
   const VF iso = hn::Set(df, in.march.isoValue), half = hn::Set(df, 0.5f);
@@ -208,7 +220,7 @@ HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb
   CellRows r;
   for (int i = 0; i < in.march.bisectionSteps; ++i) {
     const VF tm = hn::Mul(half, hn::Add(ta, tb));
-    readCell<L, false, Arith::kExact>(in, cellAtTime(in, l, tm), r);
+    readCell<L, false, Arith::kExact>(in, cellAtTime<kShift>(in, l, tm), r);
     const MF sameSide = hn::Not(hn::Xor(hn::Lt(r.value, iso), aBelow));
     ta = hn::IfThenElse(sameSide, tm, ta);
     va = hn::IfThenElse(sameSide, r.value, va);
@@ -219,19 +231,19 @@ HWY_INLINE V3 isoHits(const MarchInputs& in, const Lanes& l, VF ta, VF va, VF tb
   const TableAt at = tableAt(in, iso);
   const V3 rgb{tableChannel(in, at, 0), tableChannel(in, at, 1), tableChannel(in, at, 2)};
   if (!in.march.shading.enabled) return rgb;
-  const Cell c = cellAtTime(in, l, th);
+  const Cell c = cellAtTime<kShift>(in, l, th);
   readCell<L, true, Arith::kExact>(in, c, r);
   const V3 g = gradient<L, Arith::kExact>(in, c, r);
   return blinnPhong(in, rgb, hn::Set(df, 1.0f), g, l.toEye, l.toLight, l.half);
 }
 
-template <class L, int kKind>
+template <class L, int kKind, bool kShift>
 HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
                             const core::RaySegment* segs, int count, PacketState& out) {
   const DF df;
   const DI di;
   const core::MarchParams& m = in.march;
-  const Lanes l = loadLanes(rays, m.dt, marchShades(m));
+  const Lanes l = loadLanes(rays, m);
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   const VF iso = hn::Set(df, m.isoValue), term = hn::Set(df, m.termination);
   VF ar = zero, ag = zero, ab = zero, aa = zero;
@@ -267,7 +279,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
     return rows;
   };
   auto readAhead = [&](int kNow) {
-    cReady = cellAtTime(in, l, timeAt(l, kNow + 1));
+    cReady = cellAtTime<kShift>(in, l, timeAt(l, kNow + 1));
     readCell<L, kQuads, kA>(in, cReady, rReady);
     kReady = kNow + 1;
   };
@@ -293,7 +305,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
       }
       const VF t = timeAt(l, k);
       const bool ready = kReady == k;
-      const Cell c = ready ? cReady : cellAtTime(in, l, t);
+      const Cell c = ready ? cReady : cellAtTime<kShift>(in, l, t);
       if (skipping && checkSkip) {
         VI leaf[3];
         leafOf(in, c, leaf);
@@ -397,7 +409,7 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
     aa = hn::IfThenElseZero(any, tableChannel(in, at, 3));
   }
   if (kKind == kIso && !hn::AllFalse(df, crossed)) {
-    const V3 hit = isoHits<L>(in, l, crossTa, crossVa, crossTb, crossVb);
+    const V3 hit = isoHits<L, kShift>(in, l, crossTa, crossVa, crossTb, crossVb);
     ar = hn::IfThenElse(crossed, hit.x, ar);
     ag = hn::IfThenElse(crossed, hit.y, ag);
     ab = hn::IfThenElse(crossed, hit.z, ab);
@@ -413,18 +425,30 @@ HWY_NOINLINE void marchKind(const MarchInputs& in, const PacketRays& rays,
   out.skipped = skipped;
 }
 
+template <class L, bool kShift>
+void marchShifted(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,
+                  int count, PacketState& out) {
+  switch (in.march.mode) {
+    case core::Mode::Dvr:
+      if (in.march.shading.enabled) {
+        return marchKind<L, kDvrShaded, kShift>(in, rays, segs, count, out);
+      }
+      return marchKind<L, kDvrFlat, kShift>(in, rays, segs, count, out);
+    case core::Mode::Mip:
+      return marchKind<L, kMip, kShift>(in, rays, segs, count, out);
+    case core::Mode::Iso:
+      return marchKind<L, kIso, kShift>(in, rays, segs, count, out);
+  }
+}
+
 template <class L>
 void marchLayout(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,
                  int count, PacketState& out) {
-  switch (in.march.mode) {
-    case core::Mode::Dvr:
-      if (in.march.shading.enabled) return marchKind<L, kDvrShaded>(in, rays, segs, count, out);
-      return marchKind<L, kDvrFlat>(in, rays, segs, count, out);
-    case core::Mode::Mip:
-      return marchKind<L, kMip>(in, rays, segs, count, out);
-    case core::Mode::Iso:
-      return marchKind<L, kIso>(in, rays, segs, count, out);
+  const core::Vec3 s = in.march.latticeShift;
+  if (s.x != 0.0f || s.y != 0.0f || s.z != 0.0f) {
+    return marchShifted<L, true>(in, rays, segs, count, out);
   }
+  marchShifted<L, false>(in, rays, segs, count, out);
 }
 
 void marchPacket(const MarchInputs& in, const PacketRays& rays, const core::RaySegment* segs,

@@ -113,13 +113,13 @@ void setupPacket(const core::FrameParams& f, const int32_t* px, const int32_t* p
                        scale(splat(c.up), hn::Mul(sy, t))));
   }
   const V3 toEye{hn::Neg(d.x), hn::Neg(d.y), hn::Neg(d.z)};
-  const V3 is = splat(f.invSpacing), vo = splat(f.volumeOrigin);
+  const V3 is = splat(f.invSpacing), vo = splat(core::latticeOrigin(f));
   const V3 io{hn::Mul(hn::Sub(o.x, vo.x), is.x), hn::Mul(hn::Sub(o.y, vo.y), is.y),
               hn::Mul(hn::Sub(o.z, vo.z), is.z)};
   const V3 id{hn::Mul(d.x, is.x), hn::Mul(d.y, is.y), hn::Mul(d.z, is.z)};
   VF t0 = hn::Zero(df), t1 = hn::Set(df, 3.0e38f);
   MF miss = hn::FirstN(df, 0);
-  const core::Aabb& b = f.march.box;
+  const core::Aabb b = core::latticeBox(f.march);
   hn::Store(slabAxis(io.x, id.x, b.lo.x, b.hi.x, t0, t1, miss), df, r.idx);
   hn::Store(slabAxis(io.y, id.y, b.lo.y, b.hi.y, t0, t1, miss), df, r.idy);
   hn::Store(slabAxis(io.z, id.z, b.lo.z, b.hi.z, t0, t1, miss), df, r.idz);

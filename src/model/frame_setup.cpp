@@ -94,12 +94,14 @@ core::FrameParams makeFrameParams(const Volume& volume, const Camera& camera,
   if (o.part) {
     // A part of a larger volume: its voxels sit at the whole volume's lattice offset; the box is
     // the part volume's and half a voxel (the exact cut is f.part's, on the whole volume's rays).
+    // Rays are the whole volume's (latticeOrigin); sample points move by the integral offset.
     f.part = makeLatticePart(volume, tf, o);
     const auto& off = o.part->offset;
     f.volumeOrigin = f.part.wholeOrigin + make3(float(off[0]) * volume.spacing[0],
                                                 float(off[1]) * volume.spacing[1],
                                                 float(off[2]) * volume.spacing[2]);
     m.box = {make3(-0.5f, -0.5f, -0.5f), last + make3(0.5f, 0.5f, 0.5f)};
+    m.latticeShift = make3(float(off[0]), float(off[1]), float(off[2]));
   }
   return f;
 }

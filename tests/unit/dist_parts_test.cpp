@@ -25,7 +25,11 @@
 namespace volcast {
 namespace {
 
-constexpr double kTolerance = 1.0 / 255.0;
+// The parts sample at the single process's positions bit for bit (core::samplePoint); what is left
+// is the float rounding of the regrouped compositing: measured at most 4e-6 over 153 seeds
+// (NOTES.md, 24). Positions within rounding instead (before 2026-12-18) gave isosurfaces of white
+// noise 6.5e-5 at the 99th percentile and 0.49 at worst, which this bound catches.
+constexpr double kTolerance = 3e-5;
 
 struct Frame {
   Camera camera;

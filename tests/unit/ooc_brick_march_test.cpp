@@ -46,16 +46,21 @@ TEST(OocMarch, RunsFromTheExitParameterEqualTheStepByStepWalk) {
   for (int trial = 0; trial < 400; ++trial) {
     const Int3 dims{int(5 + rng() % 60), int(2 + rng() % 40), int(2 + rng() % 50)};
     const core::BrickLayout l = core::makeBrickLayout(dims, int(1 + rng() % 4), 1);
-    const core::Ray r = randomRay(rng, dims);
-    const float dt = 0.2f + 0.8f * float(rng() % 100) / 100.0f;
-    const float tBase = float(rng() % 100) / 100.0f * dt;
+    core::MarchParams p;
+    p.dt = 0.2f + 0.8f * float(rng() % 100) / 100.0f;
+    const float tBase = float(rng() % 100) / 100.0f * p.dt;
+    // Every other trial, the ray on a larger volume's lattice, as a part's (latticeShift).
+    if (trial % 2) p.latticeShift = core::make3(float(rng() % 90), float(rng() % 90), 0.0f);
+    core::Ray r = randomRay(rng, dims);
+    r.origin = r.origin + p.latticeShift;
+    const core::StepLattice steps{p, r, tBase};
     const int k0 = -int(rng() % 20), kEnd = k0 + int(rng() % 400);
     int k = k0;
     while (k <= kEnd) {
-      const Int3 b = core::brickOfPosition(l, core::stepPosition(r, tBase, dt, k));
-      const int last = core::lastStepInBrick(l, r, tBase, dt, b, k, kEnd);
+      const Int3 b = core::brickOfPosition(l, core::stepPosition(steps, k));
+      const int last = core::lastStepInBrick(l, steps, b, k, kEnd);
       int want = k;
-      while (want < kEnd && core::stepInBrick(l, r, tBase, dt, want + 1, b))
+      while (want < kEnd && core::stepInBrick(l, steps, want + 1, b))
         ++want;
       ASSERT_EQ(last, want) << "trial " << trial << " step " << k;
       k = last + 1;

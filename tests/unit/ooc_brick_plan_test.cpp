@@ -130,7 +130,7 @@ TEST(OocPlan, EveryBrickAContributingSampleLiesInIsRequested) {
     int contributing = 0;
     forEachPixelRay(f, [&](int x, int y, const core::PixelRay& r, int k0, int k1) {
       for (int k = k0; k <= k1; ++k) {
-        const core::Vec3 p = core::stepPosition(r.index, r.tBase, f.march.dt, k);
+        const core::Vec3 p = core::stepPosition({f.march, r.index, r.tBase}, k);
         const float s = grid.sample(p);
         const core::Vec4 c =
             classify(core::normalizeScalar(s, f.march.windowLo, f.march.windowInvWidth));
@@ -231,8 +231,7 @@ TEST(OocPlan, TheVisibilityKeyStrictlyIncreasesAlongEveryRay) {
       int64_t prevKey = -1;
       Int3 prev{-1, -1, -1};
       for (int k = k0; k <= k1; ++k) {
-        const Int3 b =
-            core::brickOfPosition(l, core::stepPosition(r.index, r.tBase, f.march.dt, k));
+        const Int3 b = core::brickOfPosition(l, core::stepPosition({f.march, r.index, r.tBase}, k));
         if (core::sameBrick(b, prev)) continue;
         const int64_t key = accel::brickVisibilityKey(l, f, b);
         ASSERT_GT(key, prevKey) << "trial " << trial << " pixel " << x << "," << y;
