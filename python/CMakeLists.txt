@@ -48,7 +48,8 @@ pybind11_add_module(volcast_python MODULE NO_EXTRAS ${_py_sources})
 set_target_properties(volcast_python PROPERTIES
   OUTPUT_NAME _volcast CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${VOLCAST_PYTHON_PACKAGE_DIR})
-target_link_libraries(volcast_python PRIVATE volcast::volcast volcast_warnings)
+# volcast_dist: MpiSession and DistributedRenderer (with MPI and IceT when the build has them).
+target_link_libraries(volcast_python PRIVATE volcast::volcast volcast_dist volcast_warnings)
 
 # The pure-Python part and the stubs, copied next to the module whenever they change.
 file(GLOB _py_files CONFIGURE_DEPENDS volcast/*.py volcast/*.pyi volcast/py.typed)

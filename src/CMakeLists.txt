@@ -114,7 +114,7 @@ target_link_libraries(volcast_api PUBLIC volcast_animate)
 add_library(volcast_dist_plan STATIC dist/kd_split.cpp dist/part_box.cpp dist/layers.cpp)
 target_link_libraries(volcast_dist_plan PUBLIC volcast_model volcast_core
                       PRIVATE OpenMP::OpenMP_CXX volcast_warnings)
-set(VOLCAST_DIST_SOURCES dist/distributed_common.cpp)
+set(VOLCAST_DIST_SOURCES dist/distributed_common.cpp dist/file_readers.cpp)
 if(VOLCAST_WITH_MPI)
   list(APPEND VOLCAST_DIST_SOURCES dist/mpi_session.cpp dist/collective.cpp dist/part_io.cpp
        dist/icet_compositor.cpp dist/distributed_renderer.cpp dist/gpu_binding.cpp)

@@ -1,61 +1,23 @@
 #include "render_distributed.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
-#include "mapped_source.h"
 #include "volcast/distributed.h"
 #include "volcast/error.h"
-#include "volcast/input_file.h"
 #include "volcast/io.h"
-#include "volcast/mapped_volume.h"
 
 namespace volcast::cli {
 
 namespace {
 
-std::string lowerExtension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e)
-    c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
-
-// The NRRD "space" field. The loader turns a right-handed anatomical frame (RAS, ...) into LPS,
-// flipping axes; the mapped view keeps the file's order, so only a file without one or in LPS
-// gives the loader's voxels when read in ranges.
-void requireLoaderOrder(const std::string& path) {
-  std::istringstream in(readInputFile(path, 1 << 20, "NRRD header").substr(0, 1 << 16));
-  std::string line;
-  while (std::getline(in, line) && !line.empty() && line != "\r") {
-    if (line.rfind("space:", 0) != 0) continue;
-    std::string v = line.substr(6);
-    v.erase(std::remove_if(v.begin(), v.end(), [](char c) { return std::isspace(c); }), v.end());
-    for (char& c : v)
-      c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (v != "left-posterior-superior" && v != "lps") {
-      throwBadInput(path, "space", "none or left-posterior-superior (to read in ranges)", v);
-    }
-  }
-}
-
-// A mapped view where the file is raw (with --dims/--type) or NRRD; none for other formats.
+// The file's readers (ranged where it is raw or NRRD), loading as every command loads (the demo
+// phantom without a FILE, the progress bar, NaN/Inf replaced with a warning).
 PartReaders readersFor(const VolumeSourceArgs& source) {
   PartReaders r;
+  if (!source.file.empty()) r = fileReaders(source.file, loadOptionsFor(source));
   r.loadWhole = [source] { return *loadVolumeSource(source); };
-  const bool raw = !source.dims.empty() || !source.type.empty();
-  const std::string ext = lowerExtension(source.file);
-  const bool nrrd = ext == ".nrrd" || ext == ".nhdr";
-  if (!source.file.empty() && (source.format.empty() || raw) && (raw || nrrd)) {
-    r.mapWhole = [source, nrrd] {
-      if (nrrd) requireLoaderOrder(source.file);
-      return *mapVolumeSource(source);
-    };
-  }
   return r;
 }
 
@@ -94,9 +56,7 @@ int run(const MpiSession& s, const DistributedJob& j) {
   }
   const Volume whole = v.wholeGeometry();
   if (o.mode == RenderMode::Iso) {
-    TransferFunction tf = j.tf;
-    if (!tf.window) tf.window = std::pair{float(v.range.min), float(v.range.max)};
-    const auto [lo, hi] = tf.resolveWindow(whole);
+    const auto [lo, hi] = j.tf.window ? *j.tf.window : v.defaultWindow();
     o.isoValue = std::isnan(j.iso) ? 0.5f * (lo + hi) : float(j.iso);
   }
   const Camera camera =

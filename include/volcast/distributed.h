@@ -16,6 +16,7 @@
 
 #include "volcast/camera.h"
 #include "volcast/image.h"
+#include "volcast/io.h"
 #include "volcast/render_options.h"
 #include "volcast/renderer.h"
 #include "volcast/transfer_function.h"
@@ -69,6 +70,9 @@ struct DistributedVolume {
 
   // A volume with the whole's dimensions and geometry and no voxels (Camera::orbit, worldBox).
   Volume wholeGeometry() const;
+  // A TF's window when it sets none: the whole volume's value range (widened as
+  // TransferFunction::resolveWindow widens an empty one).
+  std::pair<float, float> defaultWindow() const;
 };
 
 // Where the parts come from. mapWhole (may be empty) gives every rank the same lazily read view
@@ -78,7 +82,13 @@ struct DistributedVolume {
 struct PartReaders {
   std::function<Volume()> mapWhole;
   std::function<Volume()> loadWhole;
+  std::string mapWholeIs = "the memory-mapped file";  // for DistributedVolume::reading
 };
+
+// The readers of a volume file in any format loadVolume reads: mapWhole where the file can be
+// read in ranges (raw with options.raw, or NRRD with no space field or an LPS one; the format
+// not forced to another), loadWhole always. No MPI.
+PartReaders fileReaders(const std::string& path, const LoadOptions& options);
 
 // Collective: a failure on any rank ends it on every rank with the same Error (the message
 // names the rank). DistributedVolume::reading says which way the parts came.

@@ -20,5 +20,6 @@ void bindTransferFunction(py::module_& m);
 void bindCamera(py::module_& m);
 void bindImage(py::module_& m);
 void bindRenderer(py::module_& m);
+void bindDistributed(py::module_& m);
 
 }  // namespace volcast::python

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "bindings.h"
-#include "py_volume.h"
+#include "py_distributed.h"
 #include "volcast/camera.h"
 #include "volcast/error.h"
 
@@ -23,12 +23,13 @@ Projection projectionOf(bool orthographic) {
   return orthographic ? Projection::Orthographic : Projection::Perspective;
 }
 
-Camera orbit(const PyVolume& v, float azimuth, float elevation, float distance, bool orthographic,
-             float fov) {
+Camera orbit(const py::object& volume, float azimuth, float elevation, float distance,
+             bool orthographic, float fov) {
   if (!(distance > 0.0f) || !std::isfinite(distance))
     throwBadInput("camera", "distance", "a positive number", std::to_string(distance));
   requireFov(fov);
-  return Camera::orbit(*v.volume, azimuth, elevation, distance, projectionOf(orthographic), fov);
+  return Camera::orbit(framedVolume(volume), azimuth, elevation, distance,
+                       projectionOf(orthographic), fov);
 }
 
 Camera lookAt(const Vec3& eye, const Vec3& target, const Vec3& up, float fov, bool orthographic,
@@ -51,8 +52,9 @@ void bindCamera(py::module_& m) {
   py::class_<Camera>(m, "Camera", R"doc(
 A perspective or orthographic camera in world space (z up by default).
 
-Camera.orbit(volume, azimuth, elevation, distance=1): about the volume's centre, as the CLI's
---camera AZ,EL,DIST (distance 1 frames its bounding sphere). Camera.look_at(eye, target, up).
+Camera.orbit(volume, azimuth, elevation, distance=1): about the centre of a Volume or a
+DistributedVolume (the whole one), as the CLI's --camera AZ,EL,DIST (distance 1 frames its
+bounding sphere). Camera.look_at(eye, target, up).
 )doc")
       .def(py::init<>())
       .def_static("orbit", &orbit, py::arg("volume"), py::arg("azimuth") = 30.0f,

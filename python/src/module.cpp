@@ -12,6 +12,7 @@ PYBIND11_MODULE(_volcast, m) {
   vp::bindCamera(m);
   vp::bindImage(m);
   vp::bindRenderer(m);
+  vp::bindDistributed(m);
   m.def("cuda_backend_built", &volcast::cudaBackendBuilt,
         "True when this build has the CUDA backend.");
   m.def("cuda_device_available", &volcast::cudaDeviceAvailable,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "volcast/image.h"
+#include "volcast/renderer.h"
 
 namespace volcast::python {
 
@@ -19,5 +20,8 @@ struct PyImage {
   bool asUint8 = false;
   py::dict stats;
 };
+
+// A render's RenderStats as image.stats gives them.
+py::dict statsDict(const RenderStats& stats);
 
 }  // namespace volcast::python

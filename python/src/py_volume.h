@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "volcast/io.h"
 #include "volcast/volume.h"
 
 namespace volcast::python {
@@ -39,5 +40,12 @@ std::optional<VoxelType> voxelTypeOf(const py::dtype& dtype);
 VoxelType parseDtypeArgument(const py::object& dtype);
 void setVector(std::array<float, 3>& field, const std::array<float, 3>& value, const char* name,
                bool positive);
+// load()'s options: the format, and for a headerless raw file dims and dtype (both or neither),
+// spacing, endian ("little" or "big") and the header bytes to skip. No progress bar.
+LoadOptions loadOptionsOf(const std::optional<std::string>& format,
+                          const std::optional<std::array<int64_t, 3>>& dims,
+                          const py::object& dtype,
+                          const std::optional<std::array<float, 3>>& spacing,
+                          const std::string& endian, uint64_t headerBytes);
 
 }  // namespace volcast::python

@@ -26,8 +26,8 @@ TransferFunction tfOf(const py::object& tf) {
   return tf.cast<TransferFunction>();
 }
 
-EssMode essOf(const std::optional<std::string>& ess, const PyVolume& v) {
-  if (!ess) return v.volume->memory() == VoxelMemory::Host ? EssMode::Conservative : EssMode::None;
+EssMode essOf(const std::optional<std::string>& ess, const Volume& v) {
+  if (!ess) return v.memory() == VoxelMemory::Host ? EssMode::Conservative : EssMode::None;
   const auto e = parseEssMode(*ess);
   if (!e) badArgument("ess", "none|corners|conservative", *ess);
   return *e;
@@ -47,7 +47,7 @@ std::array<float, 4> backgroundOf(const std::optional<std::vector<float>>& backg
   return {b[0], b[1], b[2], b.size() > 3 ? b[3] : 1.0f};
 }
 
-RenderOptions optionsOf(const PyVolume& v, const RenderArgs& a) {
+RenderOptions optionsOf(const Volume& v, const RenderArgs& a) {
   const auto wh = sizeOf(a.size);
   // Designated fields, in RenderOptions' order; the rest keep their defaults.
   return RenderOptions{.width = wh[0],
@@ -64,11 +64,13 @@ RenderOptions optionsOf(const PyVolume& v, const RenderArgs& a) {
                        .threads = a.threads};
 }
 
-}  // namespace
-
-RenderRequest makeRequest(const PyVolume& v, const RenderArgs& a) {
+// volume: the one rendered, or (distributed) the whole one's geometry, whose voxels are not
+// here: then the window a TF without one gets.
+RenderRequest requestFor(const Volume& volume,
+                         const std::optional<std::pair<float, float>>& defaultWindow,
+                         const RenderArgs& a) {
   RenderRequest r;
-  r.options = optionsOf(v, a);
+  r.options = optionsOf(volume, a);
   if (a.dtype != "float32" && a.dtype != "uint8") badArgument("dtype", "float32|uint8", a.dtype);
   r.asUint8 = a.dtype == "uint8";
   r.tf = tfOf(a.tf);
@@ -78,12 +80,30 @@ RenderRequest makeRequest(const PyVolume& v, const RenderArgs& a) {
     r.tf.window = a.window;
   }
   if (r.options.mode == RenderMode::Iso) {  // as the CLI: the middle of the window by default
-    const auto [lo, hi] = r.tf.resolveWindow(*v.volume);
+    const auto [lo, hi] =
+        r.tf.window || !defaultWindow ? r.tf.resolveWindow(volume) : *defaultWindow;
     r.options.isoValue = a.iso ? *a.iso : 0.5f * (lo + hi);
   }
   r.options.validate();
-  r.camera = a.camera.is_none() ? Camera::orbit(*v.volume, 30.0f, 20.0f) : a.camera.cast<Camera>();
+  r.camera = a.camera.is_none() ? Camera::orbit(volume, 30.0f, 20.0f) : a.camera.cast<Camera>();
   return r;
+}
+
+}  // namespace
+
+RenderRequest makeRequest(const PyVolume& v, const RenderArgs& a) {
+  return requestFor(*v.volume, std::nullopt, a);
+}
+
+RenderRequest makeRequest(const PyDistributedVolume& v, const RenderArgs& a) {
+  return requestFor(v.geometry, v.volume->defaultWindow(), a);
+}
+
+Backend backendOf(const std::string& s) {
+  if (s == "cpu") return Backend::Cpu;
+  if (s == "cuda") return Backend::Cuda;
+  if (s == "auto") return Backend::Auto;
+  throw Error(ErrorKind::Usage, "backend: expected cpu|cuda|auto, found '" + s + "'");
 }
 
 }  // namespace volcast::python

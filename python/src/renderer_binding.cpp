@@ -18,13 +18,6 @@ namespace volcast::python {
 
 namespace {
 
-Backend backendOf(const std::string& s) {
-  if (s == "cpu") return Backend::Cpu;
-  if (s == "cuda") return Backend::Cuda;
-  if (s == "auto") return Backend::Auto;
-  throw Error(ErrorKind::Usage, "backend: expected cpu|cuda|auto, found '" + s + "'");
-}
-
 py::dict streamingDict(const StreamingStats& p) {
   using namespace py::literals;
   return py::dict("schedule"_a = p.schedule, "ess_on"_a = p.essOn, "units"_a = p.units,
@@ -32,6 +25,8 @@ py::dict streamingDict(const StreamingStats& p) {
                   "copy_ms"_a = p.copyMs, "download_ms"_a = p.downloadMs,
                   "overlap_fraction"_a = p.overlapFraction);
 }
+
+}  // namespace
 
 py::dict statsDict(const RenderStats& s) {
   using namespace py::literals;
@@ -41,6 +36,8 @@ py::dict statsDict(const RenderStats& s) {
   if (!s.streaming.schedule.empty()) d["streaming"] = streamingDict(s.streaming);  // GPU
   return d;
 }
+
+namespace {
 
 class PyRenderer {
  public:
@@ -103,37 +100,20 @@ class PyRenderer {
   uint64_t currentVersion_ = 0;
 };
 
-PyImage renderWith(PyRenderer& r, const PyVolume& volume, py::object tf, py::object camera,
-                   py::object size, const std::string& mode, float step,
-                   std::optional<std::string> ess, std::optional<float> iso,
-                   std::optional<std::pair<float, float>> window, float termination, bool shading,
-                   std::optional<std::array<float, 3>> light,
-                   std::optional<std::vector<float>> background, bool jitter, int threads, int k,
-                   const std::string& dtype) {
-  // The parameters are RenderArgs' fields in their order (the CLI-parity tests set each one).
-  return r.render(volume, RenderArgs{std::move(tf), std::move(camera), std::move(size), mode, step,
-                                     std::move(ess), iso, window, termination, shading, light,
-                                     std::move(background), jitter, threads, k, dtype});
-}
-
 }  // namespace
 
 void bindRenderer(py::module_& m) {
-  py::class_<PyRenderer>(m, "Renderer", R"doc(
+  py::class_<PyRenderer> cls(m, "Renderer", R"doc(
 Renderer(backend="auto", gpu_memory_budget=None): "cpu", "cuda", or "auto" (CUDA when a device is
 present). gpu_memory_budget: bytes for the volume on the GPU ("8G", "512M"; None: automatic);
 larger volumes are rendered from bricks. One renderer renders one frame at a time; use one per
 thread to render in parallel (render() releases the GIL).
-)doc")
-      .def(py::init<const std::string&, const std::optional<std::string>&>(),
-           py::arg("backend") = "auto", py::arg("gpu_memory_budget") = py::none())
-      .def("render", &renderWith, py::arg("volume"), py::kw_only(), py::arg("tf") = py::none(),
-           py::arg("camera") = py::none(), py::arg("size") = py::none(), py::arg("mode") = "dvr",
-           py::arg("step") = 0.5f, py::arg("ess") = py::none(), py::arg("iso") = py::none(),
-           py::arg("window") = py::none(), py::arg("termination") = 0.99f,
-           py::arg("shading") = true, py::arg("light") = py::none(),
-           py::arg("background") = py::none(), py::arg("jitter") = false, py::arg("threads") = 0,
-           py::arg("k") = 4, py::arg("dtype") = "float32", R"doc(
+)doc");
+  cls.def(py::init<const std::string&, const std::optional<std::string>&>(),
+          py::arg("backend") = "auto", py::arg("gpu_memory_budget") = py::none())
+      .def_property_readonly("backend", &PyRenderer::backend, "\"cpu\" or \"cuda\".")
+      .def_property_readonly("device", &PyRenderer::device, "CPU model or GPU name.");
+  defRender<decltype(cls), PyRenderer, PyVolume>(cls, R"doc(
 Renders one frame; the defaults are the CLI's (`volcast render`), so equal arguments give the
 CLI's image bit for bit on the CPU.
 
@@ -146,9 +126,7 @@ TF's; termination: early ray termination alpha (0.99); shading; light: a world d
 headlight); background: (r, g, b[, a]); jitter; threads: CPU threads (0 = all); k: region size
 for skipping; dtype: "float32" (linear premultiplied) or "uint8" (sRGB, straight alpha).
 Returns an Image (image.array, image.stats).
-)doc")
-      .def_property_readonly("backend", &PyRenderer::backend, "\"cpu\" or \"cuda\".")
-      .def_property_readonly("device", &PyRenderer::device, "CPU model or GPU name.");
+)doc");
 }
 
 }  // namespace volcast::python

@@ -48,15 +48,27 @@ RawParams rawParams(const std::array<int64_t, 3>& dims, const py::object& dtype,
   return raw;
 }
 
-PyVolume load(const std::string& path, const std::optional<std::string>& format,
-              const std::optional<std::array<int64_t, 3>>& dims, const py::object& dtype,
-              const std::optional<Vec3>& spacing, const std::string& endian, uint64_t headerBytes) {
+}  // namespace
+
+LoadOptions loadOptionsOf(const std::optional<std::string>& format,
+                          const std::optional<std::array<int64_t, 3>>& dims,
+                          const py::object& dtype, const std::optional<Vec3>& spacing,
+                          const std::string& endian, uint64_t headerBytes) {
   LoadOptions opt;
   opt.progress = false;
   if (format) opt.format = *format;
   if (dims.has_value() != !dtype.is_none())
     throw Error(ErrorKind::Usage, "raw volumes need both dims=(x, y, z) and dtype=");
   if (dims) opt.raw = rawParams(*dims, dtype, spacing, endian, headerBytes);
+  return opt;
+}
+
+namespace {
+
+PyVolume load(const std::string& path, const std::optional<std::string>& format,
+              const std::optional<std::array<int64_t, 3>>& dims, const py::object& dtype,
+              const std::optional<Vec3>& spacing, const std::string& endian, uint64_t headerBytes) {
+  LoadOptions opt = loadOptionsOf(format, dims, dtype, spacing, endian, headerBytes);
   PyVolume v;
   opt.notes = &v.notes;
   {

@@ -82,7 +82,7 @@ class Camera:
     def __init__(self) -> None: ...
     @staticmethod
     def orbit(
-        volume: Volume,
+        volume: Union[Volume, "DistributedVolume"],
         azimuth: float = 30.0,
         elevation: float = 20.0,
         distance: float = 1.0,
@@ -147,6 +147,88 @@ class Renderer:
     @property
     def device(self) -> str: ...
 
+class MpiSession:
+    """This process's MPI (one per process); run the script under mpirun."""
+
+    def __init__(self) -> None: ...
+    @property
+    def rank(self) -> int: ...
+    @property
+    def size(self) -> int: ...
+    @property
+    def local_rank(self) -> int: ...
+    @property
+    def local_size(self) -> int: ...
+
+class DistributedVolume:
+    """This rank's share of a volume split over the session's ranks (distribute)."""
+
+    @property
+    def dims(self) -> Tuple[int, int, int]: ...
+    @property
+    def part_dims(self) -> Tuple[int, int, int]: ...
+    @property
+    def bricks(self) -> List[List[int]]: ...
+    @property
+    def ghost(self) -> int: ...
+    @property
+    def ranged(self) -> bool: ...
+    @property
+    def reading(self) -> str: ...
+    @property
+    def value_range(self) -> Tuple[float, float]: ...
+    @property
+    def non_finite(self) -> int: ...
+    @property
+    def spacing(self) -> Vec3: ...
+    @property
+    def origin(self) -> Vec3: ...
+    @property
+    def source(self) -> str: ...
+
+def distribute(
+    session: MpiSession,
+    source: Union[str, Any, Volume, None],
+    *,
+    format: Optional[str] = None,
+    dims: Optional[Sequence[int]] = None,
+    dtype: Any = None,
+    spacing: Optional[Sequence[float]] = None,
+    endian: str = "little",
+    header_bytes: int = 0,
+    ghost: Optional[int] = None,
+    root_only: bool = False,
+) -> DistributedVolume: ...
+
+class DistributedRenderer:
+    def __init__(self, session: MpiSession, backend: str = "cpu") -> None: ...
+    def render(
+        self,
+        volume: DistributedVolume,
+        *,
+        tf: Union[TransferFunction, str, None] = None,
+        camera: Optional[Camera] = None,
+        size: Union[int, Tuple[int, int], None] = None,
+        mode: str = "dvr",
+        step: float = 0.5,
+        ess: Optional[str] = None,
+        iso: Optional[float] = None,
+        window: Optional[Tuple[float, float]] = None,
+        termination: float = 0.99,
+        shading: bool = True,
+        light: Optional[Sequence[float]] = None,
+        background: Optional[Sequence[float]] = None,
+        jitter: bool = False,
+        threads: int = 0,
+        k: int = 4,
+        dtype: str = "float32",
+    ) -> Optional[Image]: ...
+    @property
+    def backend(self) -> str: ...
+    @property
+    def device(self) -> str: ...
+
+def distributed_built() -> bool: ...
 def cuda_backend_built() -> bool: ...
 def cuda_device_available() -> bool: ...
 def exr_available() -> bool: ...

@@ -27,4 +27,10 @@ Volume DistributedVolume::wholeGeometry() const {
   return v;
 }
 
+std::pair<float, float> DistributedVolume::defaultWindow() const {
+  float lo = float(range.min), hi = float(range.max);
+  if (!(hi > lo)) hi = lo + 1.0f;  // as TransferFunction::resolveWindow does
+  return {lo, hi};
+}
+
 }  // namespace volcast

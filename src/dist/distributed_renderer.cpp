@@ -20,10 +20,7 @@ using Ms = std::chrono::duration<double, std::milli>;
 using dist::collectively;
 
 std::pair<float, float> windowOf(const TransferFunction& tf, const DistributedVolume& v) {
-  if (tf.window) return *tf.window;
-  float lo = float(v.range.min), hi = float(v.range.max);
-  if (!(hi > lo)) hi = lo + 1.0f;  // as TransferFunction::resolveWindow does
-  return {lo, hi};
+  return tf.window ? *tf.window : v.defaultWindow();
 }
 
 core::Vec3 toIndex(core::Vec3 world, const DistributedVolume& v, bool direction) {

@@ -32,10 +32,13 @@ MpiSession::MpiSession() : impl_(std::make_unique<Impl>()) {
 }
 
 MpiSession::~MpiSession() {
-  if (impl_->comm != MPI_COMM_NULL) MPI_Comm_free(&impl_->comm);
+  // Whoever initialised MPI may have finalised it already (mpi4py does at interpreter exit):
+  // then no MPI call is allowed, not even freeing the communicator.
   int finalized = 0;
   MPI_Finalized(&finalized);
-  if (impl_->initialisedHere && !finalized) MPI_Finalize();
+  if (finalized) return;
+  if (impl_->comm != MPI_COMM_NULL) MPI_Comm_free(&impl_->comm);
+  if (impl_->initialisedHere) MPI_Finalize();
 }
 
 int MpiSession::rank() const noexcept {

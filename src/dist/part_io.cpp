@@ -162,7 +162,8 @@ void scatterParts(const Volume* whole, Volume& part, const DistributedVolume& dv
 
 namespace {
 
-DistributedVolume fromMapped(const MpiSession& s, const Volume& whole, int ghost) {
+DistributedVolume fromMapped(const MpiSession& s, const Volume& whole, int ghost,
+                             const std::string& wholeIs) {
   MPI_Comm comm = dist::commOf(s);
   DistributedVolume dv;
   takeGeometry(dv, whole);
@@ -174,7 +175,7 @@ DistributedVolume fromMapped(const MpiSession& s, const Volume& whole, int ghost
   reduceValues(dv, *part, comm);
   dv.part = part;
   dv.ranged = true;
-  dv.reading = "ranged reads: each rank copied its part out of the memory-mapped file";
+  dv.reading = "ranged reads: each rank copied its part out of " + wholeIs;
   return dv;
 }
 
@@ -225,7 +226,7 @@ DistributedVolume distributeVolume(const MpiSession& s, const PartReaders& reade
       // Every rank has the same reason: the note needs no "rank 0 of N: ".
       if (refusal.rfind("rank ", 0) == 0) refusal = refusal.substr(refusal.find(": ") + 2);
     }
-    if (whole) return fromMapped(s, *whole, ghost);
+    if (whole) return fromMapped(s, *whole, ghost, readers.mapWholeIs);
   }
   DistributedVolume dv = fromRoot(s, readers.loadWhole, ghost);
   dv.reading += " (not read in ranges: " + refusal + ")";

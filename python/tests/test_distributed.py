@@ -1,0 +1,121 @@
+"""volcast under mpirun (docs/distributed.md): distribute + DistributedRenderer give one process's
+image for 1-4 ranks, from every kind of source; mpi4py can own MPI; a bad file fails every rank
+without a hang. Each case runs mpi_script.py under `mpirun --oversubscribe`."""
+
+import gzip
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import volcast
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+import mpi_script  # noqa: E402  (the script's volume and modes, for the reference images)
+
+SCRIPT = pathlib.Path(__file__).with_name("mpi_script.py")
+# The parts take the single process's samples at its positions; what differs is the regrouped
+# compositing's rounding (measured ~1e-6; the C++ DistParts test bounds it by 3e-5).
+TOLERANCE = 1e-4
+
+pytestmark = pytest.mark.skipif(
+    not volcast.distributed_built() or shutil.which("mpirun") is None,
+    reason="this build has no MPI rendering, or there is no mpirun (bash scripts/setup.sh)",
+)
+
+
+def mpirun(ranks, *args, timeout=120):
+    env = dict(os.environ)
+    if os.geteuid() == 0:  # Open MPI runs as root only when told (CI containers are root)
+        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    cmd = ["mpirun", "--oversubscribe", "-np", str(ranks), sys.executable, str(SCRIPT), *args]
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def nrrd_bytes(a, encoding):
+    data = a.tobytes() if encoding == "raw" else gzip.compress(a.tobytes())
+    header = (
+        "NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\n"
+        f"sizes: {a.shape[2]} {a.shape[1]} {a.shape[0]}\n"
+        "space directions: (1,0,0) (0,1.3,0) (0,0,0.8)\nspace origin: (-3.5,2,7.25)\n"
+        f"encoding: {encoding}\n\n"
+    )
+    return header.encode() + data
+
+
+@pytest.fixture(scope="module")
+def seed():
+    s = int(os.environ.get("VOLCAST_TEST_SEED", np.random.SeedSequence().entropy % 2**31))
+    print(f"test_distributed: VOLCAST_TEST_SEED={s}")
+    return s
+
+
+@pytest.mark.parametrize("ranks", [1, 2, 3, 4])
+def test_every_source_gives_one_process_image(ranks, seed, tmp_path):
+    a = mpi_script.random_volume(seed)
+    nrrd, gz = tmp_path / "v.nrrd", tmp_path / "v_gz.nrrd"
+    nrrd.write_bytes(nrrd_bytes(a, "raw"))
+    gz.write_bytes(nrrd_bytes(a, "gzip"))
+    out = tmp_path / "out.npz"
+    run = mpirun(ranks, "sources", str(out), str(seed), str(nrrd), str(gz))
+    assert run.returncode == 0, run.stdout + run.stderr
+    got = np.load(out)
+    vol = volcast.Volume(a, spacing=(1.0, 1.3, 0.8), origin=(-3.5, 2.0, 7.25))
+    assert volcast.load(str(nrrd)).array.tobytes() == a.tobytes()
+    renderer = volcast.Renderer("cpu")
+    window = (float(a.min()), float(a.max()))
+    for label in ("every-rank", "root-only", "nrrd", "gz-nrrd"):
+        # raw NRRD and a Volume every rank holds: each rank reads its part; else rank 0 sends
+        assert bool(got[f"ranged-{label}"]) == (label in ("every-rank", "nrrd")), label
+        for name, cam in mpi_script.cameras_of(vol).items():
+            for mode, shading in mpi_script.MODES:
+                key = f"{label}/{name}-{mode}-{shading}"
+                want = renderer.render(vol, camera=cam, size=(36, 28), mode=mode,
+                                       shading=shading, termination=1.0, tf="ct-soft-bone",
+                                       window=window).array
+                diff = float(np.abs(got[key] - want).max())
+                assert diff <= TOLERANCE, f"{key}, {ranks} ranks, seed {seed}: {diff}"
+                assert int(got[f"{label}/stats-ranks-{name}-{mode}"]) == ranks
+    reading = str(got["reading-gz-nrrd"])
+    assert "rank 0 read" in reading and "gzip" in reading, reading
+
+
+def test_mpi4py_may_own_mpi(tmp_path):
+    pytest.importorskip("mpi4py")
+    out = tmp_path / "out.npz"
+    run = mpirun(2, "mpi4py", str(out))
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "finalize" not in (run.stdout + run.stderr).lower(), run.stdout + run.stderr
+    assert np.load(out)["image"].shape == (16, 16, 4)
+
+
+def test_a_missing_file_fails_every_rank_without_a_hang(tmp_path):
+    missing = tmp_path / "missing.nrrd"
+    run = mpirun(3, "missing", str(tmp_path / "out.npz"), str(missing), timeout=60)
+    assert run.returncode != 0
+    assert "missing.nrrd" in run.stderr, run.stderr
+
+
+def test_the_session_without_a_launcher_is_one_rank():
+    code = (
+        "import volcast\n"
+        "s = volcast.MpiSession()\n"
+        "t = volcast.MpiSession()\n"  # the same session: a second MPI_Init would fail
+        "assert (t.rank, t.size) == (s.rank, s.size)\n"
+        "print(s.rank, s.size, s.local_rank, s.local_size)\n"
+    )
+    env = dict(os.environ)
+    run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         timeout=60)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ["0", "1", "0", "1"]
+
+
+def test_camera_orbit_refuses_what_is_not_a_volume():
+    # Camera.orbit(DistributedVolume) is the whole volume's camera: every image above uses it.
+    with pytest.raises(TypeError):
+        volcast.Camera.orbit("not a volume")
