@@ -7,10 +7,12 @@ include(CMakePackageConfigHelpers)
 
 # The objects of the libraries that implement include/volcast, all of them (so every public
 # function is kept); linking volcast_api brings the rest (backends, accel) and the dependencies.
+# volcast_dist: distributed.h (MPI and IceT when the build has them, else its refusals).
 add_library(volcast_shared SHARED libvolcast.cpp $<TARGET_OBJECTS:volcast_api>
             $<TARGET_OBJECTS:volcast_model> $<TARGET_OBJECTS:volcast_io>
-            $<TARGET_OBJECTS:volcast_series> $<TARGET_OBJECTS:volcast_animate>)
-target_link_libraries(volcast_shared PRIVATE volcast_api volcast_warnings)
+            $<TARGET_OBJECTS:volcast_series> $<TARGET_OBJECTS:volcast_animate>
+            $<TARGET_OBJECTS:volcast_dist> $<TARGET_OBJECTS:volcast_dist_plan>)
+target_link_libraries(volcast_shared PRIVATE volcast_api volcast_dist volcast_warnings)
 target_include_directories(volcast_shared PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(volcast_shared PUBLIC cxx_std_20)  # the headers use C++20
@@ -25,9 +27,7 @@ install(TARGETS volcast_shared EXPORT volcastTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set_target_properties(volcast_cli PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
 install(TARGETS volcast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# distributed.h (MPI) is implemented by volcast_dist, which libvolcast.so does not carry yet.
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/volcast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        PATTERN distributed.h EXCLUDE)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/volcast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 set(_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/volcast)
 install(EXPORT volcastTargets NAMESPACE volcast:: DESTINATION ${_cmake_dir})

@@ -39,3 +39,22 @@ if "$work/render_pc" "$work/missing.nrrd" "$work/x.png" 2>"$work/err.txt"; then
 fi
 grep -q "missing.nrrd" "$work/err.txt"  # volcast::Error caught across the library boundary
 echo "package: errors reach the consumer as volcast::Error"
+
+# distributed.h through the same package: the consumer's MPI program under mpirun gives
+# render_file's image (each rank stops its rays on its own: within 1 - 0.99, plus 8-bit rounding).
+if ! grep -q "^VOLCAST_MPIEXEC:FILEPATH=/" "$build/CMakeCache.txt"; then
+  echo "package: render_distributed not run: $build has no MPI rendering"
+  exit 0
+fi
+if [ "$(id -u)" -eq 0 ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+timeout 120 mpirun --oversubscribe -np 3 "$work/consumer/render_distributed" "$work/ball.nrrd" \
+  "$work/dist.png"
+PYTHONPATH="$build/python" /usr/bin/python3 -c '
+import sys, numpy as np, volcast
+a, b = (volcast.read_image(p).array.astype(float) for p in sys.argv[1:])
+d = np.abs(a - b).max()
+print(f"package: render_distributed under mpirun -np 3 gave render_file\x27s image (max diff {d:.4f})")
+sys.exit(int(d > 0.01 + 1 / 255))
+' "$work/cmake.png" "$work/dist.png"
