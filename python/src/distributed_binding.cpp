@@ -156,8 +156,13 @@ class PyDistributedRenderer {
     return py::cast(std::move(out));
   }
 
-  std::string backend() const { return renderer_->backendName(); }
-  std::string device() const { return renderer_->deviceName(); }
+  // Under the lock, as Renderer's: the local renderer may name its device while it renders.
+  std::string backend() {
+    return lockedWithoutGil(mutex_, [this] { return renderer_->backendName(); });
+  }
+  std::string device() {
+    return lockedWithoutGil(mutex_, [this] { return renderer_->deviceName(); });
+  }
 
  private:
   std::shared_ptr<MpiSession> session_;

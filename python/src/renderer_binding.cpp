@@ -80,20 +80,13 @@ class PyRenderer {
 
   // Under the lock: a renderer may fill in its device name lazily while it renders.
   std::string backend() {
-    return locked([this] { return renderer_->backendName(); });
+    return lockedWithoutGil(mutex_, [this] { return renderer_->backendName(); });
   }
   std::string device() {
-    return locked([this] { return renderer_->deviceName(); });
+    return lockedWithoutGil(mutex_, [this] { return renderer_->deviceName(); });
   }
 
  private:
-  template <class F>
-  std::string locked(F&& f) {
-    py::gil_scoped_release nogil;
-    std::lock_guard<std::mutex> lock(mutex_);
-    return f();
-  }
-
   std::unique_ptr<Renderer> renderer_;
   std::mutex mutex_;
   std::shared_ptr<const Volume> current_;
