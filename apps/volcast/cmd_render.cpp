@@ -166,7 +166,7 @@ void addRenderCommand(CLI::App& app, CommandAction& action) {
       ->check(CLI::IsMember({8, 16}));
   cmd->add_flag("--stats", args->stats, "Print samples and stage times");
   cmd->add_flag("--mmap", args->mmap,
-                "Memory-map the raw or NRRD file read-only instead of loading it (volumes "
+                "Memory-map the raw, NRRD or .nii file read-only instead of loading it (volumes "
                 "larger than host memory; bricks are read on demand)");
   addQuietFlag(*cmd, args->source.quiet);
   cmd->callback([&action, args] { action = [args] { return runRender(*args); }; });

@@ -10,7 +10,7 @@ namespace volcast::cli {
 std::shared_ptr<Volume> mapVolumeSource(const VolumeSourceArgs& a) {
   if (a.file.empty()) {
     throw Error(ErrorKind::Usage,
-                "--mmap: needs a FILE (raw with --dims and --type, or .nrrd/.nhdr)");
+                "--mmap: needs a FILE (raw with --dims and --type, .nrrd/.nhdr or .nii)");
   }
   // Raw flags are read as loading reads them (nullopt: a .nrrd/.nhdr header gives the layout).
   const std::optional<RawParams> raw = loadOptionsFor(a).raw;

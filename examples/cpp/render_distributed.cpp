@@ -9,7 +9,7 @@
 
 int main(int argc, char** argv) try {
   if (argc != 3) return std::fprintf(stderr, "usage: render_distributed VOLUME OUT.png\n"), 1;
-  const volcast::MpiSession mpi;  // MPI_Init .. MPI_Finalize; every call below is collective
+  const volcast::MpiSession mpi;   // MPI_Init .. MPI_Finalize; every call below is collective
   volcast::RenderOptions options;  // 512x512, DVR, as render_file
   auto volume = std::make_shared<volcast::DistributedVolume>(volcast::distributeVolume(
       mpi, volcast::fileReaders(argv[1], {}), volcast::ghostLayersFor(options)));

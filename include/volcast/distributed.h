@@ -86,8 +86,8 @@ struct PartReaders {
 };
 
 // The readers of a volume file in any format loadVolume reads: mapWhole where the file can be
-// read in ranges (raw with options.raw, or NRRD with no space field or an LPS one; the format
-// not forced to another), loadWhole always. No MPI.
+// read in ranges (raw with options.raw, NRRD with no space field or an LPS one, or a .nii that
+// mapNiftiVolume takes; the format not forced to another), loadWhole always. No MPI.
 PartReaders fileReaders(const std::string& path, const LoadOptions& options);
 
 // Collective: a failure on any rank ends it on every rank with the same Error (the message

@@ -22,7 +22,11 @@ namespace volcast {
 Volume mapRawVolume(const std::string& path, const RawParams& params);
 // An NRRD file (.nrrd with its data attached, or a .nhdr naming a detached data file).
 Volume mapNrrdVolume(const std::string& path);
-// .nrrd/.nhdr by name; anything else as raw, which needs `raw`.
+// An uncompressed single-file NIfTI-1/2 (.nii) of one 3-D volume whose voxels the loader would
+// use as stored: u8/u16/i16/f32, little-endian, no scl_slope, index axes already along L, P, S
+// (the loader flips a RAS file's axes, which a view cannot). BadInput naming the field otherwise.
+Volume mapNiftiVolume(const std::string& path);
+// .nrrd/.nhdr and .nii by name; anything else as raw, which needs `raw`.
 Volume mapVolumeFile(const std::string& path, const std::optional<RawParams>& raw);
 
 // A mapped file that shrank while mapped (another process truncated it) reads as zeros past

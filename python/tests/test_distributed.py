@@ -6,6 +6,7 @@ import gzip
 import os
 import pathlib
 import shutil
+import struct
 import subprocess
 import sys
 
@@ -47,6 +48,21 @@ def nrrd_bytes(a, encoding):
     return header.encode() + data
 
 
+def nifti_bytes(a):
+    """A NIfTI-1 .nii of u8 voxels whose index axes run along L, P, S (sform): it maps in place."""
+    h = bytearray(352)
+    struct.pack_into("<i", h, 0, 348)
+    struct.pack_into("<8h", h, 40, 3, a.shape[2], a.shape[1], a.shape[0], 1, 1, 1, 1)
+    struct.pack_into("<hh", h, 70, 2, 8)  # datatype uint8, bitpix
+    struct.pack_into("<8f", h, 76, 1, 1.0, 1.3, 0.8, 1, 1, 1, 1)
+    struct.pack_into("<f", h, 108, 352.0)  # vox_offset
+    struct.pack_into("<h", h, 254, 1)  # sform_code
+    # RAS rows: x = -i (L), y = -1.3 j (P), z = 0.8 k (S); the origin (-3.5, 2, 7.25) in LPS
+    struct.pack_into("<12f", h, 280, -1.0, 0, 0, 3.5, 0, -1.3, 0, -2.0, 0, 0, 0.8, 7.25)
+    h[344:348] = b"n+1\0"
+    return bytes(h) + a.tobytes()
+
+
 @pytest.fixture(scope="module")
 def seed():
     s = int(os.environ.get("VOLCAST_TEST_SEED", np.random.SeedSequence().entropy % 2**31))
@@ -57,20 +73,24 @@ def seed():
 @pytest.mark.parametrize("ranks", [1, 2, 3, 4])
 def test_every_source_gives_one_process_image(ranks, seed, tmp_path):
     a = mpi_script.random_volume(seed)
-    nrrd, gz = tmp_path / "v.nrrd", tmp_path / "v_gz.nrrd"
+    nrrd, gz, nii = tmp_path / "v.nrrd", tmp_path / "v_gz.nrrd", tmp_path / "v.nii"
     nrrd.write_bytes(nrrd_bytes(a, "raw"))
     gz.write_bytes(nrrd_bytes(a, "gzip"))
+    nii.write_bytes(nifti_bytes(a))
     out = tmp_path / "out.npz"
-    run = mpirun(ranks, "sources", str(out), str(seed), str(nrrd), str(gz))
+    run = mpirun(ranks, "sources", str(out), str(seed), str(nrrd), str(gz), str(nii))
     assert run.returncode == 0, run.stdout + run.stderr
     got = np.load(out)
     vol = volcast.Volume(a, spacing=(1.0, 1.3, 0.8), origin=(-3.5, 2.0, 7.25))
-    assert volcast.load(str(nrrd)).array.tobytes() == a.tobytes()
+    for f in (nrrd, nii):
+        loaded = volcast.load(str(f))
+        assert loaded.array.tobytes() == a.tobytes(), f
+        assert np.allclose(loaded.spacing, vol.spacing) and np.allclose(loaded.origin, vol.origin)
     renderer = volcast.Renderer("cpu")
     window = (float(a.min()), float(a.max()))
-    for label in ("every-rank", "root-only", "nrrd", "gz-nrrd"):
-        # raw NRRD and a Volume every rank holds: each rank reads its part; else rank 0 sends
-        assert bool(got[f"ranged-{label}"]) == (label in ("every-rank", "nrrd")), label
+    for label in ("every-rank", "root-only", "nrrd", "gz-nrrd", "nii"):
+        # raw NRRD, .nii and a Volume every rank holds: each rank reads its part; else rank 0 sends
+        assert bool(got[f"ranged-{label}"]) == (label in ("every-rank", "nrrd", "nii")), label
         for name, cam in mpi_script.cameras_of(vol).items():
             for mode, shading in mpi_script.MODES:
                 key = f"{label}/{name}-{mode}-{shading}"

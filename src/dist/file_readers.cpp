@@ -44,7 +44,7 @@ PartReaders fileReaders(const std::string& path, const LoadOptions& options) {
   const std::string ext = lowerCase(std::filesystem::path(path).extension().string());
   const bool nrrd = ext == ".nrrd" || ext == ".nhdr";
   const bool raw = options.raw.has_value();
-  if ((!options.format || raw) && (raw || nrrd)) {
+  if ((!options.format || raw) && (raw || nrrd || ext == ".nii")) {
     r.mapWhole = [path, nrrd, raw = options.raw] {
       if (nrrd) requireLoaderOrder(path);
       return mapVolumeFile(path, raw);

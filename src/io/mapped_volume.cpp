@@ -20,6 +20,7 @@
 #include "io/mapped_file.h"
 #include "io/mapping_guard.h"
 #include "io/placement.h"
+#include "io/readers.h"
 #include "volcast/error.h"
 #include "volcast/input_file.h"
 
@@ -290,12 +291,34 @@ Volume mapNrrdVolume(const std::string& path) {
                     {float(origin[0]), float(origin[1]), float(origin[2])});
 }
 
+Volume mapNiftiVolume(const std::string& path) {
+#ifdef VOLCAST_WITH_NIFTI
+  const io::InPlaceVoxels in = io::niftiInPlace(path);
+  uint64_t size = 0;
+  auto m = mapFile(path, &size);
+  const uint64_t dataBytes = uint64_t(in.dims.count()) * voxelSize(in.type);
+  if (in.offset + dataBytes > size) {
+    throwBadInput(path, "file size",
+                  std::to_string(in.offset) + " + " + std::to_string(dataBytes) + " bytes (" +
+                      std::string(toString(in.type)) + " " + std::to_string(in.dims.x) + "x" +
+                      std::to_string(in.dims.y) + "x" + std::to_string(in.dims.z) + ")",
+                  std::to_string(size) + " bytes");
+  }
+  Volume v = wrapMapped(path, m, in.offset, in.dims, in.type, in.spacing, in.origin);
+  v.direction = in.direction;
+  return v;
+#else
+  throwBadInput(path, "format", "a build with NIfTI (libnifti2-dev) to map it", "NIfTI");
+#endif
+}
+
 Volume mapVolumeFile(const std::string& path, const std::optional<RawParams>& raw) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (ext == ".nrrd" || ext == ".nhdr") return mapNrrdVolume(path);
+  if (ext == ".nii" && !raw) return mapNiftiVolume(path);
   if (!raw) {
     throwBadInput(path, "format",
-                  "a .nrrd/.nhdr file, or raw parameters (--dims, --type) to map it", ext);
+                  "a .nrrd/.nhdr or .nii file, or raw parameters (--dims, --type) to map it", ext);
   }
   return mapRawVolume(path, *raw);
 }

@@ -4,7 +4,10 @@
 #include <cmath>
 
 #include "io_test_util.h"
+#include "test_seed.h"
 #include "test_support.h"
+#include "volcast/mapped_volume.h"
+#include "volcast_testing/procedural.h"
 
 namespace volcast {
 namespace {
@@ -93,6 +96,65 @@ TEST(Nifti, SformPermutationIsPreservedVoxelByVoxel) {
         EXPECT_NEAR(w[1], -ras[1], 1e-4);
         EXPECT_NEAR(w[2], ras[2], 1e-4);
       }
+}
+
+// Ranged reads (mapVolumeFile: --mmap, and the distributed parts of python/tests/
+// test_distributed.py): a .nii whose voxels the loader uses as stored maps in place with the
+// loader's voxels and geometry; anything the loader would convert, swap or reorient is refused,
+// naming the field.
+TEST(Nifti, UncompressedLpsFilesMapInPlaceAsTheyLoad) {
+  VOLCAST_REQUIRE_FORMAT("nifti");
+  TempDir dir;
+  const uint32_t seed = testing::testSeed();
+  Nifti1 n;
+  n.dims[1] = 7, n.dims[2] = 5, n.dims[3] = 3;
+  n.datatype = 512, n.bitpix = 16;  // uint16
+  n.sform = 1;
+  // i -> L (-R, 0.8 mm), j -> P (-A, 1.5 mm), k -> S (2 mm): the renderer's own axes.
+  const float lps[12] = {-0.8f, 0, 0, 10, 0, -1.5f, 0, 20, 0, 0, 2, 30};
+  std::memcpy(n.srow, lps, sizeof lps);
+  const Volume v = testing::randomVolume({7, 5, 3}, VoxelType::U16, seed, 0, 65535);
+  const std::string data(reinterpret_cast<const char*>(v.data()), v.byteSize());
+  const std::string path = dir.file("lps.nii");
+  iotest::writeBytes(path, n.header() + data);
+  const Volume loaded = iotest::load(path);
+  for (const Volume& m : {mapNiftiVolume(path), mapVolumeFile(path, std::nullopt)}) {
+    ASSERT_EQ(m.dims(), loaded.dims());
+    ASSERT_EQ(m.type(), VoxelType::U16);
+    EXPECT_EQ(std::memcmp(m.data(), loaded.data(), loaded.byteSize()), 0) << "seed " << seed;
+    EXPECT_EQ(m.spacing, loaded.spacing);
+    EXPECT_EQ(m.origin, loaded.origin);
+    EXPECT_EQ(m.direction, loaded.direction);
+  }
+  // Analyze-style (no qform or sform): axes as they are, also in place.
+  Nifti1 bare = n;
+  bare.sform = 0;
+  iotest::writeBytes(dir.file("bare.nii"), bare.header() + data);
+  EXPECT_EQ(std::memcmp(mapNiftiVolume(dir.file("bare.nii")).data(), v.data(), v.byteSize()), 0);
+
+  const auto refused = [&](Nifti1 h, const std::string& payload, const std::string& field) {
+    iotest::writeBytes(dir.file("r.nii"), h.header() + payload);
+    expectBadInput([&] { mapNiftiVolume(dir.file("r.nii")); }, {"r.nii", field});
+  };
+  Nifti1 ras = n;  // the usual RAS file: the loader flips x and y
+  const float rasRow[12] = {0.8f, 0, 0, 10, 0, 1.5f, 0, 20, 0, 0, 2, 30};
+  std::memcpy(ras.srow, rasRow, sizeof rasRow);
+  refused(ras, data, "orientation");
+  Nifti1 scaled = n;
+  scaled.slope = 2;
+  refused(scaled, data, "scl_slope");
+  Nifti1 big = n;
+  big.big = true;
+  refused(big, data, "byte order");
+  Nifti1 wide = n;
+  wide.datatype = 8, wide.bitpix = 32;  // int32: the loader converts it
+  refused(wide, data + data, "datatype");
+  Nifti1 series = n;
+  series.dims[0] = 4, series.dims[4] = 2;
+  refused(series, data + data, "dim");
+  refused(n, data.substr(0, 10), "file size");
+  iotest::writeBytes(dir.file("z.nii"), iotest::compress(n.header() + data));
+  expectBadInput([&] { mapNiftiVolume(dir.file("z.nii")); }, {"z.nii", "encoding"});
 }
 
 TEST(Nifti, ScaleSlopeBigEndianGzipAndPairs) {

@@ -322,6 +322,56 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   return b.finish();
 }
 
+InPlaceVoxels niftiInPlace(const std::string& path) {
+  LoadOptions options;
+  options.progress = false;
+  const LoadContext ctx(options, path);
+  const auto head = MappedFile::openPrefix(path, 540);
+  if (isGzip(head->bytes())) {
+    throwBadInput(path, "encoding", "uncompressed .nii (to map in place; load .nii.gz normally)",
+                  "gzip");
+  }
+  SpanReader reader(head->bytes());
+  unsigned char h[540]{};
+  const std::size_t got = readHeaderBytes(reader, h);
+  const NiftiParsed p = parseNifti(h, got, ctx);
+  const VolumeSpec& spec = p.spec;
+  if (p.extra > 1) {
+    throwBadInput(path, "dim", "one 3-D volume (to map in place)",
+                  std::to_string(p.extra) + " volumes in dim[4..]");
+  }
+  if (p.c.voxOffset < (p.c.version == 1 ? 348 : 540)) {
+    throwBadInput(path, "vox_offset", "at least the header size in a single-file NIfTI",
+                  std::to_string(p.c.voxOffset));
+  }
+  if (!spec.scaling.identity()) {
+    throwBadInput(path, "scl_slope", "none (to map in place; scaled voxels are loaded)",
+                  std::to_string(spec.scaling.slope) + ", scl_inter " +
+                      std::to_string(spec.scaling.intercept));
+  }
+  std::optional<VoxelType> type;
+  for (VoxelType t : {VoxelType::U8, VoxelType::U16, VoxelType::I16, VoxelType::F32}) {
+    if (storedFromVoxel(t) == spec.stored) type = t;
+  }
+  if (!type) {
+    throwBadInput(path, "datatype", "uint8, uint16, int16 or float32 (to map in place)",
+                  std::string(storedName(spec.stored)));
+  }
+  if (voxelSize(*type) > 1 && spec.endian == Endian::Big) {
+    throwBadInput(path, "byte order",
+                  "little-endian (big-endian data needs a byte swap: load it without mapping)",
+                  "big-endian");
+  }
+  const Placement pl = placeAxisAligned(spec.geometry, path);
+  if (!pl.map.identity()) {
+    throwBadInput(path, "orientation",
+                  "index axes along L, P, S (to map in place; the loader reorients the rest)",
+                  describeReorientation(spec.geometry, pl.map));
+  }
+  return InPlaceVoxels{
+      uint64_t(p.c.voxOffset), pl.dims, *type, pl.spacing, pl.origin, pl.direction};
+}
+
 std::optional<TimeStepLayout> probeNiftiSteps(std::span<const std::byte> header, uint64_t,
                                               const LoadContext& ctx) {
   const bool gz = isGzip(header);
