@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <utility>
+#include <vector>
 
 #include "io/readers.h"
 #include "io/streams.h"
@@ -325,6 +326,8 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
 InPlaceVoxels niftiInPlace(const std::string& path) {
   LoadOptions options;
   options.progress = false;
+  std::vector<std::string> notes;  // not printed: every rank of a distributed job maps the file
+  options.notes = &notes;
   const LoadContext ctx(options, path);
   const auto head = MappedFile::openPrefix(path, 540);
   if (isGzip(head->bytes())) {
