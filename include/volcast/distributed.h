@@ -17,6 +17,7 @@
 #include "volcast/camera.h"
 #include "volcast/image.h"
 #include "volcast/io.h"
+#include "volcast/mapped_volume.h"
 #include "volcast/render_options.h"
 #include "volcast/renderer.h"
 #include "volcast/transfer_function.h"
@@ -80,14 +81,14 @@ struct DistributedVolume {
 // part (ranged reads). When there is none, or it throws BadInput (a format or encoding that
 // cannot be mapped), rank 0 runs loadWhole and sends each rank its part.
 struct PartReaders {
-  std::function<Volume()> mapWhole;
+  std::function<FlippedView()> mapWhole;  // a Volume, or a file's voxels the loader flips
   std::function<Volume()> loadWhole;
   std::string mapWholeIs = "the memory-mapped file";  // for DistributedVolume::reading
 };
 
 // The readers of a volume file in any format loadVolume reads: mapWhole where the file can be
 // read in ranges (raw with options.raw, NRRD with no space field or an LPS one, or a .nii that
-// mapNiftiVolume takes; the format not forced to another), loadWhole always. No MPI.
+// mapNiftiFlipped takes; the format not forced to another), loadWhole always. No MPI.
 PartReaders fileReaders(const std::string& path, const LoadOptions& options);
 
 // Collective: a failure on any rank ends it on every rank with the same Error (the message

@@ -10,6 +10,7 @@
 // field (load the file normally instead). The volume must not be written to.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 
@@ -26,6 +27,20 @@ Volume mapNrrdVolume(const std::string& path);
 // use as stored: u8/u16/i16/f32, little-endian, no scl_slope, index axes already along L, P, S
 // (the loader flips a RAS file's axes, which a view cannot). BadInput naming the field otherwise.
 Volume mapNiftiVolume(const std::string& path);
+
+// A file's voxels where they lie, and the axes the loader reverses: voxel (x, y, z) of the loaded
+// volume is voxels' (flip[0] ? nx - 1 - x : x, ...). voxels has the loaded volume's geometry
+// (spacing, origin, direction); only a copy that flips (the distributed parts) may read it.
+struct FlippedView {
+  FlippedView() = default;
+  // A view the loader does not flip (implicit: a mapped Volume is such a view).
+  FlippedView(Volume v, std::array<bool, 3> f = {false, false, false})
+      : voxels(std::move(v)), flip(f) {}
+  Volume voxels;
+  std::array<bool, 3> flip{false, false, false};
+};
+// mapNiftiVolume's rules, but a file the loader only flips (RAS, the usual) is taken too.
+FlippedView mapNiftiFlipped(const std::string& path);
 // .nrrd/.nhdr and .nii by name; anything else as raw, which needs `raw`.
 Volume mapVolumeFile(const std::string& path, const std::optional<RawParams>& raw);
 

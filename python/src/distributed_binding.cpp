@@ -48,8 +48,8 @@ std::shared_ptr<MpiSession> processSession() {
 // on every rank (an exception before it would leave the others waiting).
 PartReaders failingReaders(ErrorKind kind, std::string message) {
   PartReaders r;
-  r.mapWhole = [kind, message]() -> Volume { throw Error(kind, message); };
-  r.loadWhole = r.mapWhole;
+  r.loadWhole = [kind, message]() -> Volume { throw Error(kind, message); };
+  r.mapWhole = r.loadWhole;
   return r;
 }
 

@@ -46,8 +46,8 @@ def cameras_of(dvol):
     }
 
 
-def case_sources(mpi, out, seed, nrrd, gz_nrrd, nii):
-    """One volume five ways: held by every rank, held by rank 0 only, read from three files."""
+def case_sources(mpi, out, seed, nrrd, gz_nrrd, nii, ras_nii):
+    """One volume six ways: held by every rank, held by rank 0 only, read from four files."""
     a = random_volume(int(seed))
     vol = volcast.Volume(a, spacing=(1.0, 1.3, 0.8), origin=(-3.5, 2.0, 7.25))
     results = {}
@@ -58,6 +58,7 @@ def case_sources(mpi, out, seed, nrrd, gz_nrrd, nii):
         "nrrd": lambda: volcast.distribute(mpi, nrrd),
         "gz-nrrd": lambda: volcast.distribute(mpi, gz_nrrd),
         "nii": lambda: volcast.distribute(mpi, nii),
+        "ras-nii": lambda: volcast.distribute(mpi, ras_nii),
     }
     for label, make in sources.items():
         dvol = make()

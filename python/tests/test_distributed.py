@@ -48,8 +48,12 @@ def nrrd_bytes(a, encoding):
     return header.encode() + data
 
 
-def nifti_bytes(a):
-    """A NIfTI-1 .nii of u8 voxels whose index axes run along L, P, S (sform): it maps in place."""
+def nifti_bytes(a, ras=False):
+    """A NIfTI-1 .nii of u8 voxels whose index axes run along L, P, S (sform): it maps in place.
+    ras: axes along R, A, S instead, voxels stored reversed in x and y (the loader flips them back,
+    so the loaded volume is `a` again; the parts are copied flipped)."""
+    if ras:
+        a = np.ascontiguousarray(a[:, ::-1, ::-1])
     h = bytearray(352)
     struct.pack_into("<i", h, 0, 348)
     struct.pack_into("<8h", h, 40, 3, a.shape[2], a.shape[1], a.shape[0], 1, 1, 1, 1)
@@ -58,7 +62,11 @@ def nifti_bytes(a):
     struct.pack_into("<f", h, 108, 352.0)  # vox_offset
     struct.pack_into("<h", h, 254, 1)  # sform_code
     # RAS rows: x = -i (L), y = -1.3 j (P), z = 0.8 k (S); the origin (-3.5, 2, 7.25) in LPS
-    struct.pack_into("<12f", h, 280, -1.0, 0, 0, 3.5, 0, -1.3, 0, -2.0, 0, 0, 0.8, 7.25)
+    rows = (-1.0, 0, 0, 3.5, 0, -1.3, 0, -2.0, 0, 0, 0.8, 7.25)
+    if ras:  # the far corner in x and y is the loaded volume's first voxel
+        nx, ny = a.shape[2], a.shape[1]
+        rows = (1.0, 0, 0, 3.5 - (nx - 1), 0, 1.3, 0, -2.0 - 1.3 * (ny - 1), 0, 0, 0.8, 7.25)
+    struct.pack_into("<12f", h, 280, *rows)
     h[344:348] = b"n+1\0"
     return bytes(h) + a.tobytes()
 
@@ -77,24 +85,29 @@ def test_every_source_gives_one_process_image(ranks, seed, tmp_path):
     nrrd.write_bytes(nrrd_bytes(a, "raw"))
     gz.write_bytes(nrrd_bytes(a, "gzip"))
     nii.write_bytes(nifti_bytes(a))
+    ras = tmp_path / "v_ras.nii"
+    ras.write_bytes(nifti_bytes(a, ras=True))
     out = tmp_path / "out.npz"
-    run = mpirun(ranks, "sources", str(out), str(seed), str(nrrd), str(gz), str(nii))
+    run = mpirun(ranks, "sources", str(out), str(seed), str(nrrd), str(gz), str(nii), str(ras))
     assert run.returncode == 0, run.stdout + run.stderr
     got = np.load(out)
     vol = volcast.Volume(a, spacing=(1.0, 1.3, 0.8), origin=(-3.5, 2.0, 7.25))
-    for f in (nrrd, nii):
+    for f in (nrrd, nii, ras):
         loaded = volcast.load(str(f))
         assert loaded.array.tobytes() == a.tobytes(), f
         assert np.allclose(loaded.spacing, vol.spacing) and np.allclose(loaded.origin, vol.origin)
     renderer = volcast.Renderer("cpu")
     window = (float(a.min()), float(a.max()))
-    for label in ("every-rank", "root-only", "nrrd", "gz-nrrd", "nii"):
-        # raw NRRD, .nii and a Volume every rank holds: each rank reads its part; else rank 0 sends
-        assert bool(got[f"ranged-{label}"]) == (label in ("every-rank", "nrrd", "nii")), label
-        for name, cam in mpi_script.cameras_of(vol).items():
+    refs = {"ras-nii": volcast.load(str(ras))}  # its origin is the others' to float rounding
+    for label in ("every-rank", "root-only", "nrrd", "gz-nrrd", "nii", "ras-nii"):
+        # raw NRRD, both .nii and a Volume every rank holds: each rank reads its part; else rank 0
+        # reads the file and sends the parts
+        assert bool(got[f"ranged-{label}"]) == (label != "root-only" and label != "gz-nrrd"), label
+        ref = refs.get(label, vol)
+        for name, cam in mpi_script.cameras_of(ref).items():
             for mode, shading in mpi_script.MODES:
                 key = f"{label}/{name}-{mode}-{shading}"
-                want = renderer.render(vol, camera=cam, size=(36, 28), mode=mode,
+                want = renderer.render(ref, camera=cam, size=(36, 28), mode=mode,
                                        shading=shading, termination=1.0, tf="ct-soft-bone",
                                        window=window).array
                 diff = float(np.abs(got[key] - want).max())

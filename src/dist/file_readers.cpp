@@ -45,7 +45,9 @@ PartReaders fileReaders(const std::string& path, const LoadOptions& options) {
   const bool nrrd = ext == ".nrrd" || ext == ".nhdr";
   const bool raw = options.raw.has_value();
   if ((!options.format || raw) && (raw || nrrd || ext == ".nii")) {
-    r.mapWhole = [path, nrrd, raw = options.raw] {
+    const bool nifti = ext == ".nii" && !raw;
+    r.mapWhole = [path, nrrd, nifti, raw = options.raw]() -> FlippedView {
+      if (nifti) return mapNiftiFlipped(path);  // RAS files too: the parts are copied flipped
       if (nrrd) requireLoaderOrder(path);
       return mapVolumeFile(path, raw);
     };

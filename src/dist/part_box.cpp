@@ -30,20 +30,29 @@ VolumePart volumePartOf(const Brick& brick, const PartBox& box, Dims whole,
   return p;
 }
 
-Volume copyPart(const Volume& whole, const PartBox& box) {
+Volume copyPart(const Volume& whole, const PartBox& box, const std::array<bool, 3>& flip) {
   Volume part = Volume::allocate(box.dims, whole.type(), whole.source + " (part)");
   const Dims w = whole.dims(), d = box.dims;
   const size_t vs = voxelSize(whole.type());
   const size_t rowBytes = size_t(d.x) * vs;
   const std::byte* src = whole.data();
   std::byte* dst = part.mutableData();
+  // A reversed axis a: whole voxel i is stored at n - 1 - i. The row's first stored voxel:
+  const int64_t x0 = flip[0] ? w.x - box.offset[0] - d.x : box.offset[0];
   // Rows in parallel: for a mapped file, the page faults overlap.
 #pragma omp parallel for schedule(dynamic, 1)
   for (int64_t z = 0; z < d.z; ++z) {
     for (int64_t y = 0; y < d.y; ++y) {
       const int64_t wz = z + box.offset[2], wy = y + box.offset[1];
-      const size_t from = size_t((wz * w.y + wy) * w.x + box.offset[0]) * vs;
-      std::memcpy(dst + size_t(z * d.y + y) * rowBytes, src + from, rowBytes);
+      const int64_t sz = flip[2] ? w.z - 1 - wz : wz, sy = flip[1] ? w.y - 1 - wy : wy;
+      const std::byte* from = src + size_t((sz * w.y + sy) * w.x + x0) * vs;
+      std::byte* to = dst + size_t(z * d.y + y) * rowBytes;
+      if (!flip[0]) {
+        std::memcpy(to, from, rowBytes);
+        continue;
+      }
+      for (int64_t i = 0; i < d.x; ++i)
+        std::memcpy(to + size_t(i) * vs, from + size_t(d.x - 1 - i) * vs, vs);
     }
   }
   part.spacing = whole.spacing;

@@ -25,7 +25,8 @@ VolumePart volumePartOf(const Brick& brick, const PartBox& box, Dims whole,
 
 // The box's voxels copied out of `whole` (rows at a time, so a memory-mapped whole reads only
 // the pages of those rows), with the whole volume's spacing and direction, its origin moved to
-// the box.
-Volume copyPart(const Volume& whole, const PartBox& box);
+// the box. flip: axes along which whole's voxels are stored reversed (FlippedView).
+Volume copyPart(const Volume& whole, const PartBox& box,
+                const std::array<bool, 3>& flip = {false, false, false});
 
 }  // namespace volcast::dist

@@ -162,15 +162,16 @@ void scatterParts(const Volume* whole, Volume& part, const DistributedVolume& dv
 
 namespace {
 
-DistributedVolume fromMapped(const MpiSession& s, const Volume& whole, int ghost,
+DistributedVolume fromMapped(const MpiSession& s, const FlippedView& view, int ghost,
                              const std::string& wholeIs) {
+  const Volume& whole = view.voxels;
   MPI_Comm comm = dist::commOf(s);
   DistributedVolume dv;
   takeGeometry(dv, whole);
   const dist::PartBox box = planPart(dv, s, ghost);
   auto part = std::make_shared<Volume>(collectively(comm, [&] {
     injectedFailure(s.rank(), whole.source);
-    return dist::copyPart(whole, box);
+    return dist::copyPart(whole, box, view.flip);
   }));
   reduceValues(dv, *part, comm);
   dv.part = part;
@@ -215,7 +216,7 @@ DistributedVolume fromRoot(const MpiSession& s, const std::function<Volume()>& l
 DistributedVolume distributeVolume(const MpiSession& s, const PartReaders& readers, int ghost) {
   std::string refusal = "no memory-mapped view of it";
   if (readers.mapWhole) {
-    std::optional<Volume> whole;
+    std::optional<FlippedView> whole;
     try {
       whole = collectively(dist::commOf(s), readers.mapWhole);
     } catch (const Error& e) {

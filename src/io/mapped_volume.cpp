@@ -291,9 +291,9 @@ Volume mapNrrdVolume(const std::string& path) {
                     {float(origin[0]), float(origin[1]), float(origin[2])});
 }
 
-Volume mapNiftiVolume(const std::string& path) {
+FlippedView mapNiftiFlipped(const std::string& path) {
 #ifdef VOLCAST_WITH_NIFTI
-  const io::InPlaceVoxels in = io::niftiInPlace(path);
+  const io::InPlaceVoxels in = io::niftiInPlace(path, true);
   uint64_t size = 0;
   auto m = mapFile(path, &size);
   const uint64_t dataBytes = uint64_t(in.dims.count()) * voxelSize(in.type);
@@ -306,10 +306,17 @@ Volume mapNiftiVolume(const std::string& path) {
   }
   Volume v = wrapMapped(path, m, in.offset, in.dims, in.type, in.spacing, in.origin);
   v.direction = in.direction;
-  return v;
+  return FlippedView{std::move(v), in.flip};
 #else
   throwBadInput(path, "format", "a build with NIfTI (libnifti2-dev) to map it", "NIfTI");
 #endif
+}
+
+Volume mapNiftiVolume(const std::string& path) {
+#ifdef VOLCAST_WITH_NIFTI
+  io::niftiInPlace(path, false);  // refuses a flipped file, naming its axes
+#endif
+  return std::move(mapNiftiFlipped(path).voxels);
 }
 
 Volume mapVolumeFile(const std::string& path, const std::optional<RawParams>& raw) {

@@ -29,15 +29,17 @@ Volume readRawWith(const std::shared_ptr<MappedFile>& file, const RawParams& p,
 // Optional libraries (available when their VOLCAST_WITH_* is defined).
 Volume readNifti(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
 // Where an uncompressed single-file 3-D NIfTI's voxels lie, when the loader would use them as
-// stored (mapNiftiVolume maps them): BadInput naming the field that prevents it.
+// stored, up to flips of its axes when allowFlips (mapNiftiVolume, mapNiftiFlipped map them):
+// BadInput naming the field that prevents it. Geometry: the loaded volume's.
 struct InPlaceVoxels {
   uint64_t offset = 0;
   Dims dims;
   VoxelType type = VoxelType::U8;
   std::array<float, 3> spacing{1, 1, 1}, origin{0, 0, 0};
   std::array<float, 9> direction{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::array<bool, 3> flip{false, false, false};  // the loader reverses these file axes
 };
-InPlaceVoxels niftiInPlace(const std::string& path);
+InPlaceVoxels niftiInPlace(const std::string& path, bool allowFlips);
 // A folder, one file of a series (its folder's series is read), or a .zip of DICOM files.
 Volume readDicom(const std::string& path, const LoadContext& ctx);
 Volume readDicomZip(const std::shared_ptr<MappedFile>& zip, const LoadContext& ctx);

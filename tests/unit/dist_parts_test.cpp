@@ -4,6 +4,7 @@
 // process's exactly. The MPI + IceT runs of the same are tests/mpi (ctest label mpi).
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <memory>
 #include <random>
 #include <string>
@@ -167,6 +168,40 @@ TEST(DistParts, EarlyTerminationDiffersByAtMostOneMinusTheThreshold) {
   for (int n : {2, 4, 8}) {
     const testing::ImageDiff d = testing::compareImages(whole.image, renderInParts(*v, f, n).image);
     EXPECT_LE(d.maxAbs, 1.0 - f.options.terminationAlpha + 1e-5) << n << " parts";
+  }
+}
+
+// A file the loader flips (a RAS NIfTI) is read in ranges through a FlippedView: the part copied
+// from the stored voxels with the flips is the part of the loaded (flipped) volume.
+TEST(DistParts, AFlippedViewCopiesTheLoadedVolumesParts) {
+  const uint32_t seed = testing::testSeed();
+  std::mt19937 rng(seed);
+  const Dims dims{11, 7, 5};
+  const Volume stored = testing::randomVolume(dims, VoxelType::U16, seed, 0, 65535);
+  for (int f = 0; f < 8; ++f) {
+    const std::array<bool, 3> flip{bool(f & 1), bool(f & 2), bool(f & 4)};
+    Volume loaded = Volume::allocate(dims, VoxelType::U16);
+    auto* out = loaded.mutableAs<uint16_t>();
+    for (int64_t z = 0; z < dims.z; ++z)
+      for (int64_t y = 0; y < dims.y; ++y)
+        for (int64_t x = 0; x < dims.x; ++x) {
+          const int64_t sx = flip[0] ? dims.x - 1 - x : x, sy = flip[1] ? dims.y - 1 - y : y;
+          const int64_t sz = flip[2] ? dims.z - 1 - z : z;
+          out[(z * dims.y + y) * dims.x + x] = uint16_t(stored.valueAt(sx, sy, sz));
+        }
+    for (int trial = 0; trial < 20; ++trial) {
+      dist::PartBox box;
+      const int64_t n[3] = {dims.x, dims.y, dims.z};
+      int64_t size[3];
+      for (size_t a = 0; a < 3; ++a) {
+        box.offset[a] = int64_t(rng() % uint32_t(n[a]));
+        size[a] = 1 + int64_t(rng() % uint32_t(n[a] - box.offset[a]));
+      }
+      box.dims = {size[0], size[1], size[2]};
+      const Volume want = dist::copyPart(loaded, box), got = dist::copyPart(stored, box, flip);
+      ASSERT_EQ(std::memcmp(got.data(), want.data(), want.byteSize()), 0)
+          << "seed " << seed << " flips " << f << " trial " << trial;
+    }
   }
 }
 

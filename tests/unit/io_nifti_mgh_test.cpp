@@ -3,6 +3,7 @@
 // .hdr/.img pairs; malformed headers and data.
 #include <cmath>
 
+#include "dist/part_box.h"
 #include "io_test_util.h"
 #include "test_seed.h"
 #include "test_support.h"
@@ -131,6 +132,20 @@ TEST(Nifti, UncompressedLpsFilesMapInPlaceAsTheyLoad) {
   bare.sform = 0;
   iotest::writeBytes(dir.file("bare.nii"), bare.header() + data);
   EXPECT_EQ(std::memcmp(mapNiftiVolume(dir.file("bare.nii")).data(), v.data(), v.byteSize()), 0);
+
+  // A RAS file (the usual): the loader flips x and y, so it does not map as a Volume, but as a
+  // FlippedView whose flipped copy (the distributed parts') is the loaded volume.
+  Nifti1 rasFile = n;
+  const float rasRows[12] = {0.8f, 0, 0, 10, 0, 1.5f, 0, 20, 0, 0, 2, 30};
+  std::memcpy(rasFile.srow, rasRows, sizeof rasRows);
+  iotest::writeBytes(dir.file("ras.nii"), rasFile.header() + data);
+  const Volume rasLoaded = iotest::load(dir.file("ras.nii"));
+  const FlippedView view = mapNiftiFlipped(dir.file("ras.nii"));
+  EXPECT_EQ(view.flip, (std::array<bool, 3>{true, true, false}));
+  EXPECT_EQ(view.voxels.origin, rasLoaded.origin);
+  EXPECT_EQ(view.voxels.direction, rasLoaded.direction);
+  const Volume copied = dist::copyPart(view.voxels, {{0, 0, 0}, rasLoaded.dims()}, view.flip);
+  EXPECT_EQ(std::memcmp(copied.data(), rasLoaded.data(), rasLoaded.byteSize()), 0);
 
   const auto refused = [&](Nifti1 h, const std::string& payload, const std::string& field) {
     iotest::writeBytes(dir.file("r.nii"), h.header() + payload);
