@@ -30,6 +30,22 @@ VolumePart volumePartOf(const Brick& brick, const PartBox& box, Dims whole,
   return p;
 }
 
+namespace {
+
+// n voxels of `size` bytes from `from`, in reverse order (a constant size per call: inlined).
+template <std::size_t kSize>
+void reverseVoxels(std::byte* to, const std::byte* from, int64_t n) {
+  for (int64_t i = 0; i < n; ++i)
+    std::memcpy(to + size_t(i) * kSize, from + size_t(n - 1 - i) * kSize, kSize);
+}
+void reverseRow(std::byte* to, const std::byte* from, int64_t n, std::size_t size) {
+  if (size == 1) return reverseVoxels<1>(to, from, n);
+  if (size == 2) return reverseVoxels<2>(to, from, n);
+  reverseVoxels<4>(to, from, n);  // u8, u16/i16 and f32 are all there are
+}
+
+}  // namespace
+
 Volume copyPart(const Volume& whole, const PartBox& box, const std::array<bool, 3>& flip) {
   Volume part = Volume::allocate(box.dims, whole.type(), whole.source + " (part)");
   const Dims w = whole.dims(), d = box.dims;
@@ -51,8 +67,7 @@ Volume copyPart(const Volume& whole, const PartBox& box, const std::array<bool, 
         std::memcpy(to, from, rowBytes);
         continue;
       }
-      for (int64_t i = 0; i < d.x; ++i)
-        std::memcpy(to + size_t(i) * vs, from + size_t(d.x - 1 - i) * vs, vs);
+      reverseRow(to, from, d.x, vs);
     }
   }
   part.spacing = whole.spacing;
