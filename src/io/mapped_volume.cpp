@@ -291,9 +291,12 @@ Volume mapNrrdVolume(const std::string& path) {
                     {float(origin[0]), float(origin[1]), float(origin[2])});
 }
 
-FlippedView mapNiftiFlipped(const std::string& path) {
+namespace {
+
+// The .nii mapped where it lies; allowFlips: also a file the loader flips (niftiInPlace).
+FlippedView mapNifti(const std::string& path, bool allowFlips) {
 #ifdef VOLCAST_WITH_NIFTI
-  const io::InPlaceVoxels in = io::niftiInPlace(path, true);
+  const io::InPlaceVoxels in = io::niftiInPlace(path, allowFlips);
   uint64_t size = 0;
   auto m = mapFile(path, &size);
   const uint64_t dataBytes = uint64_t(in.dims.count()) * voxelSize(in.type);
@@ -308,15 +311,19 @@ FlippedView mapNiftiFlipped(const std::string& path) {
   v.direction = in.direction;
   return FlippedView{std::move(v), in.flip};
 #else
+  (void)allowFlips;
   throwBadInput(path, "format", "a build with NIfTI (libnifti2-dev) to map it", "NIfTI");
 #endif
 }
 
+}  // namespace
+
+FlippedView mapNiftiFlipped(const std::string& path) {
+  return mapNifti(path, true);
+}
+
 Volume mapNiftiVolume(const std::string& path) {
-#ifdef VOLCAST_WITH_NIFTI
-  io::niftiInPlace(path, false);  // refuses a flipped file, naming its axes
-#endif
-  return std::move(mapNiftiFlipped(path).voxels);
+  return std::move(mapNifti(path, false).voxels);
 }
 
 Volume mapVolumeFile(const std::string& path, const std::optional<RawParams>& raw) {
