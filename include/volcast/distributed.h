@@ -29,11 +29,22 @@ bool distributedBuilt() noexcept;
 // Whether an MPI launcher (mpirun, mpiexec, srun) started this process.
 bool launchedUnderMpi() noexcept;
 
-// MPI for the life of the object (MPI_Init unless already done, MPI_Finalize at the end), over
-// MPI_COMM_WORLD. One per process.
+// A communicator of the caller's, by its Fortran handle (MPI_Comm_c2f(comm), or mpi4py's
+// comm.py2f()): this header needs no <mpi.h>. volcast/distributed_mpi.h makes one from an
+// MPI_Comm.
+struct MpiCommunicator {
+  int fortranHandle = 0;
+};
+
+// MPI for the life of the object. MpiSession(): over MPI_COMM_WORLD (MPI_Init unless already
+// done, and then MPI_Finalize at the end; one per process). MpiSession(comm): over a
+// communicator of the caller's (a group of the ranks: several renderings side by side), once
+// MPI is initialised; its owner finalises MPI. Both work on a duplicate of the communicator, so
+// volcast's messages never meet the caller's.
 class MpiSession {
  public:
   MpiSession();
+  explicit MpiSession(MpiCommunicator comm);
   ~MpiSession();
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
@@ -81,14 +92,14 @@ struct DistributedVolume {
 // part (ranged reads). When there is none, or it throws BadInput (a format or encoding that
 // cannot be mapped), rank 0 runs loadWhole and sends each rank its part.
 struct PartReaders {
-  std::function<FlippedView()> mapWhole;  // a Volume, or a file's voxels the loader flips
+  std::function<OrientedView()> mapWhole;  // a Volume, or a file's voxels the loader reorients
   std::function<Volume()> loadWhole;
   std::string mapWholeIs = "the memory-mapped file";  // for DistributedVolume::reading
 };
 
 // The readers of a volume file in any format loadVolume reads: mapWhole where the file can be
-// read in ranges (raw with options.raw, NRRD with no space field or an LPS one, or a .nii that
-// mapNiftiFlipped takes; the format not forced to another), loadWhole always. No MPI.
+// read in ranges (raw with options.raw, or an uncompressed NRRD or .nii that mapNrrdOriented or
+// mapNiftiOriented takes; the format not forced to another), loadWhole always. No MPI.
 PartReaders fileReaders(const std::string& path, const LoadOptions& options);
 
 // Collective: a failure on any rank ends it on every rank with the same Error (the message

@@ -28,19 +28,29 @@ Volume mapNrrdVolume(const std::string& path);
 // (the loader flips a RAS file's axes, which a view cannot). BadInput naming the field otherwise.
 Volume mapNiftiVolume(const std::string& path);
 
-// A file's voxels where they lie, and the axes the loader reverses: voxel (x, y, z) of the loaded
-// volume is voxels' (flip[0] ? nx - 1 - x : x, ...). voxels has the loaded volume's geometry
-// (spacing, origin, direction); only a copy that flips (the distributed parts) may read it.
-struct FlippedView {
-  FlippedView() = default;
-  // A view the loader does not flip (implicit: a mapped Volume is such a view).
-  FlippedView(Volume v, std::array<bool, 3> f = {false, false, false})
-      : voxels(std::move(v)), flip(f) {}
+// A file's voxels where they lie, and how the loader reorients them: stored axis a becomes the
+// loaded volume's axis loadedAxis[a], reversed when flip[a] (voxel i along it is loaded at
+// n - 1 - i). voxels has the file's dims and voxel order but the loaded volume's geometry
+// (spacing, origin, direction, indexed by loaded axis); only a copy that reorients (the
+// distributed parts, dist::copyPart) may read it.
+struct OrientedView {
+  OrientedView() = default;
+  // A view the loader does not reorient (implicit: a mapped Volume is such a view).
+  OrientedView(Volume v) : voxels(std::move(v)) {}
   Volume voxels;
+  std::array<int, 3> loadedAxis{0, 1, 2};
   std::array<bool, 3> flip{false, false, false};
+  bool identity() const noexcept {
+    return loadedAxis == std::array<int, 3>{0, 1, 2} && !flip[0] && !flip[1] && !flip[2];
+  }
+  Dims loadedDims() const noexcept;
 };
-// mapNiftiVolume's rules, but a file the loader only flips (RAS, the usual) is taken too.
-FlippedView mapNiftiFlipped(const std::string& path);
+// mapNiftiVolume's rules, but a file the loader flips or permutes (RAS, the usual scanner
+// order, or a sagittal acquisition) is taken too.
+OrientedView mapNiftiOriented(const std::string& path);
+// mapNrrdVolume's rules, but any axis-aligned frame is taken: space directions along the world
+// axes in any order and sign, and the RAS/LAS/3D-left-handed spaces the loader turns into LPS.
+OrientedView mapNrrdOriented(const std::string& path);
 // .nrrd/.nhdr and .nii by name; anything else as raw, which needs `raw`.
 Volume mapVolumeFile(const std::string& path, const std::optional<RawParams>& raw);
 

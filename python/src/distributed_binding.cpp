@@ -44,6 +44,20 @@ std::shared_ptr<MpiSession> processSession() {
   return s;
 }
 
+// MpiSession(comm): the world's session, or one on a communicator of mpi4py's (a group of the
+// ranks), by its Fortran handle.
+std::shared_ptr<MpiSession> sessionOn(const py::object& comm) {
+  if (comm.is_none()) return processSession();
+  if (!py::hasattr(comm, "py2f")) {
+    throw Error(ErrorKind::Usage,
+                "MpiSession: comm: expected an mpi4py communicator (with py2f()), found " +
+                    py::str(py::type::of(comm).attr("__name__")).cast<std::string>());
+  }
+  const MpiCommunicator handle{comm.attr("py2f")().cast<int>()};
+  py::gil_scoped_release nogil;
+  return std::make_shared<MpiSession>(handle);
+}
+
 // Readers that fail inside the collective reading, so that a rank's bad argument ends the call
 // on every rank (an exception before it would leave the others waiting).
 PartReaders failingReaders(ErrorKind kind, std::string message) {
@@ -177,10 +191,14 @@ py::tuple dimsTuple(const Dims& d) {
 
 void bindSession(py::module_& m) {
   py::class_<MpiSession, std::shared_ptr<MpiSession>>(m, "MpiSession", R"doc(
-MpiSession(): this process's MPI (MPI_Init unless mpi4py or another library did it; finalised at
-interpreter exit). Every call returns the same session. Run the script under mpirun.
+MpiSession(comm=None): run the script under mpirun.
+- MpiSession(): this process's MPI over all ranks (MPI_Init unless mpi4py or another library did
+  it; finalised at interpreter exit). Every such call returns the same session.
+- MpiSession(comm): over an mpi4py communicator, a group of the ranks (e.g. comm.Split(...), to
+  render several volumes side by side); mpi4py owns MPI. Collective over that group.
+Either works on its own duplicate of the communicator: volcast's messages never meet yours.
 )doc")
-      .def(py::init(&processSession))
+      .def(py::init(&sessionOn), py::arg("comm") = py::none())
       .def_property_readonly("rank", &MpiSession::rank)
       .def_property_readonly("size", &MpiSession::size)
       .def_property_readonly("local_rank", &MpiSession::localRank, "The rank among this host's.")

@@ -46,8 +46,8 @@ def cameras_of(dvol):
     }
 
 
-def case_sources(mpi, out, seed, nrrd, gz_nrrd, nii, ras_nii):
-    """One volume six ways: held by every rank, held by rank 0 only, read from four files."""
+def case_sources(mpi, out, seed, nrrd, gz_nrrd, nii, ras_nii, sagittal_nrrd):
+    """One volume seven ways: held by every rank, held by rank 0 only, read from five files."""
     a = random_volume(int(seed))
     vol = volcast.Volume(a, spacing=(1.0, 1.3, 0.8), origin=(-3.5, 2.0, 7.25))
     results = {}
@@ -59,6 +59,7 @@ def case_sources(mpi, out, seed, nrrd, gz_nrrd, nii, ras_nii):
         "gz-nrrd": lambda: volcast.distribute(mpi, gz_nrrd),
         "nii": lambda: volcast.distribute(mpi, nii),
         "ras-nii": lambda: volcast.distribute(mpi, ras_nii),
+        "sagittal-ras-nrrd": lambda: volcast.distribute(mpi, sagittal_nrrd),
     }
     for label, make in sources.items():
         dvol = make()
@@ -88,10 +89,33 @@ def case_mpi4py(mpi_unused, out):
         np.savez(out, image=img.array)
 
 
+def case_halves(out_prefix, seed):
+    """mpi4py splits the ranks into two groups (even and odd); each renders its own volume over a
+    session on its group, side by side; each group's first rank saves its images."""
+    from mpi4py import MPI
+
+    world = MPI.COMM_WORLD
+    color = world.Get_rank() % 2
+    group = world.Split(color, world.Get_rank())
+    mpi = volcast.MpiSession(group)
+    assert (mpi.rank, mpi.size) == (group.Get_rank(), group.Get_size())
+    vol = volcast.Volume(random_volume(int(seed) + color), spacing=(1.0, 1.3, 0.8))
+    dvol = volcast.distribute(mpi, vol)
+    assert len(dvol.bricks) == group.Get_size()
+    images = render_all(mpi, dvol, cameras_of(dvol))
+    world.Barrier()  # the caller's own traffic, between volcast's collectives
+    if mpi.rank == 0:
+        np.savez(f"{out_prefix}{color}.npz", **images)
+    group.Free()
+
+
 def main():
     case, out, *args = sys.argv[1:]
     if case == "mpi4py":
         case_mpi4py(None, out)
+        return
+    if case == "halves":
+        case_halves(out, *args)
         return
     mpi = volcast.MpiSession()
     if case == "sources":

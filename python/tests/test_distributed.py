@@ -48,6 +48,21 @@ def nrrd_bytes(a, encoding):
     return header.encode() + data
 
 
+def sagittal_ras_nrrd_bytes(a):
+    """A raw NRRD in RAS space whose index axes run along the loaded volume's y (reversed), z and
+    x: the loader permutes and flips them (and RAS into LPS), so the loaded volume is `a`; the
+    parts are copied reoriented."""
+    stored = np.ascontiguousarray(a[:, ::-1, :].transpose(2, 0, 1))  # [x, z, y reversed]
+    ny = a.shape[1]
+    header = (
+        "NRRD0004\ntype: uint8\ndimension: 3\nspace: right-anterior-superior\n"
+        f"sizes: {a.shape[1]} {a.shape[0]} {a.shape[2]}\n"
+        "space directions: (0,1.3,0) (0,0,0.8) (-1,0,0)\n"
+        f"space origin: (3.5,{-(2 + 1.3 * (ny - 1))},7.25)\nencoding: raw\n\n"
+    )
+    return header.encode() + stored.tobytes()
+
+
 def nifti_bytes(a, ras=False):
     """A NIfTI-1 .nii of u8 voxels whose index axes run along L, P, S (sform): it maps in place.
     ras: axes along R, A, S instead, voxels stored reversed in x and y (the loader flips them back,
@@ -87,21 +102,26 @@ def test_every_source_gives_one_process_image(ranks, seed, tmp_path):
     nii.write_bytes(nifti_bytes(a))
     ras = tmp_path / "v_ras.nii"
     ras.write_bytes(nifti_bytes(a, ras=True))
+    sagittal = tmp_path / "v_sagittal_ras.nrrd"
+    sagittal.write_bytes(sagittal_ras_nrrd_bytes(a))
     out = tmp_path / "out.npz"
-    run = mpirun(ranks, "sources", str(out), str(seed), str(nrrd), str(gz), str(nii), str(ras))
+    run = mpirun(ranks, "sources", str(out), str(seed), str(nrrd), str(gz), str(nii), str(ras),
+                 str(sagittal))
     assert run.returncode == 0, run.stdout + run.stderr
     got = np.load(out)
     vol = volcast.Volume(a, spacing=(1.0, 1.3, 0.8), origin=(-3.5, 2.0, 7.25))
-    for f in (nrrd, nii, ras):
+    for f in (nrrd, nii, ras, sagittal):
         loaded = volcast.load(str(f))
         assert loaded.array.tobytes() == a.tobytes(), f
         assert np.allclose(loaded.spacing, vol.spacing) and np.allclose(loaded.origin, vol.origin)
     renderer = volcast.Renderer("cpu")
     window = (float(a.min()), float(a.max()))
-    refs = {"ras-nii": volcast.load(str(ras))}  # its origin is the others' to float rounding
-    for label in ("every-rank", "root-only", "nrrd", "gz-nrrd", "nii", "ras-nii"):
-        # raw NRRD, both .nii and a Volume every rank holds: each rank reads its part; else rank 0
-        # reads the file and sends the parts
+    # their origins are the others' to float rounding
+    refs = {"ras-nii": volcast.load(str(ras)), "sagittal-ras-nrrd": volcast.load(str(sagittal))}
+    for label in ("every-rank", "root-only", "nrrd", "gz-nrrd", "nii", "ras-nii",
+                  "sagittal-ras-nrrd"):
+        # raw NRRD (reoriented or not), both .nii and a Volume every rank holds: each rank reads
+        # its part; else rank 0 reads the file and sends the parts
         assert bool(got[f"ranged-{label}"]) == (label != "root-only" and label != "gz-nrrd"), label
         ref = refs.get(label, vol)
         for name, cam in mpi_script.cameras_of(ref).items():
@@ -124,6 +144,32 @@ def test_mpi4py_may_own_mpi(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     assert "finalize" not in (run.stdout + run.stderr).lower(), run.stdout + run.stderr
     assert np.load(out)["image"].shape == (16, 16, 4)
+
+
+@pytest.mark.parametrize("ranks", [2, 5])
+def test_groups_of_ranks_render_side_by_side_on_mpi4py_communicators(ranks, seed, tmp_path):
+    pytest.importorskip("mpi4py")
+    run = mpirun(ranks, "halves", str(tmp_path / "group"), str(seed))
+    assert run.returncode == 0, run.stdout + run.stderr
+    renderer = volcast.Renderer("cpu")
+    for color in (0, 1):  # the even ranks' volume and the odd ranks'
+        members = len(range(color, ranks, 2))
+        a = mpi_script.random_volume(seed + color)
+        vol = volcast.Volume(a, spacing=(1.0, 1.3, 0.8))
+        got = np.load(tmp_path / f"group{color}.npz")
+        for name, cam in mpi_script.cameras_of(vol).items():
+            for mode, shading in mpi_script.MODES:
+                want = renderer.render(vol, camera=cam, size=(36, 28), mode=mode,
+                                       shading=shading, termination=1.0, tf="ct-soft-bone",
+                                       window=(float(a.min()), float(a.max()))).array
+                diff = float(np.abs(got[f"{name}-{mode}-{shading}"] - want).max())
+                assert diff <= TOLERANCE, f"group {color}, {name}-{mode}, seed {seed}: {diff}"
+                assert int(got[f"stats-ranks-{name}-{mode}"]) == members
+
+
+def test_a_session_needs_a_communicator_or_nothing():
+    with pytest.raises(ValueError, match="mpi4py communicator"):
+        volcast.MpiSession(42)
 
 
 def test_a_missing_file_fails_every_rank_without_a_hang(tmp_path):

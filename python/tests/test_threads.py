@@ -43,7 +43,9 @@ def test_gil_released_while_rendering():
     ticks = 0
 
     def render():
-        volcast.Renderer("cpu").render(vol, size=256, ess="none", step=0.1, threads=1)
+        # ~0.2 s on one core of the 2-core VM (0.05 s at size 256, step 0.1, after the CPU
+        # backend's speed-ups: too close to the 0.05 s this test needs)
+        volcast.Renderer("cpu").render(vol, size=384, ess="none", step=0.05, threads=1)
         done.set()
 
     t = threading.Thread(target=render)

@@ -1,5 +1,6 @@
 // MPI_Init / MPI_Finalize around a session, and which launcher started the process.
 #include "dist/mpi_session_impl.h"
+#include "volcast/distributed_mpi.h"
 #include "volcast/error.h"
 
 namespace volcast {
@@ -7,6 +8,26 @@ namespace volcast {
 bool distributedBuilt() noexcept {
   return true;
 }
+
+namespace {
+
+// The session's own duplicate of `from`, and where this rank sits in it and on its host.
+void join(MpiSession::Impl& s, MPI_Comm from) {
+  if (MPI_Comm_dup(from, &s.comm) != MPI_SUCCESS) {
+    throw Error(ErrorKind::Runtime, "MPI: MPI_Comm_dup of the session's communicator failed");
+  }
+  // Errors come back as codes (and become volcast::Error), rather than aborting the job.
+  MPI_Comm_set_errhandler(s.comm, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(s.comm, &s.rank);
+  MPI_Comm_size(s.comm, &s.size);
+  MPI_Comm local;
+  MPI_Comm_split_type(s.comm, MPI_COMM_TYPE_SHARED, s.rank, MPI_INFO_NULL, &local);
+  MPI_Comm_rank(local, &s.localRank);
+  MPI_Comm_size(local, &s.localSize);
+  MPI_Comm_free(&local);
+}
+
+}  // namespace
 
 MpiSession::MpiSession() : impl_(std::make_unique<Impl>()) {
   int ready = 0;
@@ -19,16 +40,26 @@ MpiSession::MpiSession() : impl_(std::make_unique<Impl>()) {
     }
     impl_->initialisedHere = true;
   }
-  MPI_Comm_dup(MPI_COMM_WORLD, &impl_->comm);
-  // Errors come back as codes (and become volcast::Error), rather than aborting the job.
-  MPI_Comm_set_errhandler(impl_->comm, MPI_ERRORS_RETURN);
-  MPI_Comm_rank(impl_->comm, &impl_->rank);
-  MPI_Comm_size(impl_->comm, &impl_->size);
-  MPI_Comm local;
-  MPI_Comm_split_type(impl_->comm, MPI_COMM_TYPE_SHARED, impl_->rank, MPI_INFO_NULL, &local);
-  MPI_Comm_rank(local, &impl_->localRank);
-  MPI_Comm_size(local, &impl_->localSize);
-  MPI_Comm_free(&local);
+  join(*impl_, MPI_COMM_WORLD);
+}
+
+MpiSession::MpiSession(MpiCommunicator comm) : impl_(std::make_unique<Impl>()) {
+  int ready = 0, finalized = 0;
+  MPI_Initialized(&ready);
+  MPI_Finalized(&finalized);
+  if (!ready || finalized) {
+    throw Error(ErrorKind::Usage,
+                std::string("MpiSession(communicator): MPI is ") +
+                    (finalized ? "finalised" : "not initialised") +
+                    "; the communicator's owner (mpi4py, the application) must have it running");
+  }
+  const MPI_Comm from = MPI_Comm_f2c(comm.fortranHandle);
+  if (from == MPI_COMM_NULL) {
+    throw Error(ErrorKind::Usage,
+                "MpiSession(communicator): the communicator is MPI_COMM_NULL "
+                "(this rank is in none of the split's groups)");
+  }
+  join(*impl_, from);
 }
 
 MpiSession::~MpiSession() {

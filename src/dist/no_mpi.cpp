@@ -21,6 +21,9 @@ bool distributedBuilt() noexcept {
 MpiSession::MpiSession() {
   unavailable();
 }
+MpiSession::MpiSession(MpiCommunicator) {
+  unavailable();
+}
 MpiSession::~MpiSession() = default;
 int MpiSession::rank() const noexcept {
   return 0;

@@ -32,42 +32,59 @@ VolumePart volumePartOf(const Brick& brick, const PartBox& box, Dims whole,
 
 namespace {
 
-// n voxels of `size` bytes from `from`, in reverse order (a constant size per call: inlined).
+// n voxels of kSize bytes, the i-th read at from + i * step voxels (step may be negative; a
+// constant size per call, so the copy inlines).
 template <std::size_t kSize>
-void reverseVoxels(std::byte* to, const std::byte* from, int64_t n) {
+void gatherVoxels(std::byte* to, const std::byte* from, int64_t n, int64_t step) {
   for (int64_t i = 0; i < n; ++i)
-    std::memcpy(to + size_t(i) * kSize, from + size_t(n - 1 - i) * kSize, kSize);
+    std::memcpy(to + size_t(i) * kSize, from + i * step * int64_t(kSize), kSize);
 }
-void reverseRow(std::byte* to, const std::byte* from, int64_t n, std::size_t size) {
-  if (size == 1) return reverseVoxels<1>(to, from, n);
-  if (size == 2) return reverseVoxels<2>(to, from, n);
-  reverseVoxels<4>(to, from, n);  // u8, u16/i16 and f32 are all there are
+
+void gatherRow(std::byte* to, const std::byte* from, int64_t n, int64_t step, std::size_t size) {
+  if (step == 1) return (void)std::memcpy(to, from, size_t(n) * size);
+  if (size == 1) return gatherVoxels<1>(to, from, n, step);
+  if (size == 2) return gatherVoxels<2>(to, from, n, step);
+  gatherVoxels<4>(to, from, n, step);  // u8, u16/i16 and f32 are all there are
+}
+
+// Where loaded voxel (x, y, z) lies in the stored voxels: base + x*step[0] + y*step[1] +
+// z*step[2], in voxels.
+struct StoredWalk {
+  int64_t base = 0;
+  std::array<int64_t, 3> step{};
+};
+
+StoredWalk walkOf(const OrientedView& view) {
+  const Dims n = view.voxels.dims();
+  const int64_t size[3] = {n.x, n.y, n.z}, stride[3] = {1, n.x, n.x * n.y};
+  StoredWalk w;
+  for (int a = 0; a < 3; ++a) {  // stored axis a is loaded axis loadedAxis[a]
+    const int l = view.loadedAxis[size_t(a)];
+    w.step[size_t(l)] = view.flip[size_t(a)] ? -stride[a] : stride[a];
+    if (view.flip[size_t(a)]) w.base += (size[a] - 1) * stride[a];
+  }
+  return w;
 }
 
 }  // namespace
 
-Volume copyPart(const Volume& whole, const PartBox& box, const std::array<bool, 3>& flip) {
+Volume copyPart(const OrientedView& view, const PartBox& box) {
+  const Volume& whole = view.voxels;
   Volume part = Volume::allocate(box.dims, whole.type(), whole.source + " (part)");
-  const Dims w = whole.dims(), d = box.dims;
+  const Dims d = box.dims;
   const size_t vs = voxelSize(whole.type());
   const size_t rowBytes = size_t(d.x) * vs;
+  const StoredWalk w = walkOf(view);
   const std::byte* src = whole.data();
   std::byte* dst = part.mutableData();
-  // A reversed axis a: whole voxel i is stored at n - 1 - i. The row's first stored voxel:
-  const int64_t x0 = flip[0] ? w.x - box.offset[0] - d.x : box.offset[0];
   // Rows in parallel: for a mapped file, the page faults overlap.
 #pragma omp parallel for schedule(dynamic, 1)
   for (int64_t z = 0; z < d.z; ++z) {
     for (int64_t y = 0; y < d.y; ++y) {
-      const int64_t wz = z + box.offset[2], wy = y + box.offset[1];
-      const int64_t sz = flip[2] ? w.z - 1 - wz : wz, sy = flip[1] ? w.y - 1 - wy : wy;
-      const std::byte* from = src + size_t((sz * w.y + sy) * w.x + x0) * vs;
-      std::byte* to = dst + size_t(z * d.y + y) * rowBytes;
-      if (!flip[0]) {
-        std::memcpy(to, from, rowBytes);
-        continue;
-      }
-      reverseRow(to, from, d.x, vs);
+      const int64_t first = w.base + box.offset[0] * w.step[0] + (y + box.offset[1]) * w.step[1] +
+                            (z + box.offset[2]) * w.step[2];
+      gatherRow(dst + size_t(z * d.y + y) * rowBytes, src + first * int64_t(vs), d.x, w.step[0],
+                vs);
     }
   }
   part.spacing = whole.spacing;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "dist/kd_split.h"
+#include "volcast/mapped_volume.h"
 #include "volcast/render_options.h"
 #include "volcast/volume.h"
 
@@ -23,10 +24,9 @@ PartBox partBoxOf(const Brick& brick, Dims whole, int ghost);
 VolumePart volumePartOf(const Brick& brick, const PartBox& box, Dims whole,
                         const std::array<float, 3>& wholeOrigin);
 
-// The box's voxels copied out of `whole` (rows at a time, so a memory-mapped whole reads only
-// the pages of those rows), with the whole volume's spacing and direction, its origin moved to
-// the box. flip: axes along which whole's voxels are stored reversed (FlippedView).
-Volume copyPart(const Volume& whole, const PartBox& box,
-                const std::array<bool, 3>& flip = {false, false, false});
+// The box's voxels (in the loaded volume's indices) copied out of a file's voxels as `view`
+// stores them (rows at a time, so a memory-mapped file reads only the pages of those rows), with
+// the loaded volume's spacing and direction, its origin moved to the box.
+Volume copyPart(const OrientedView& view, const PartBox& box);
 
 }  // namespace volcast::dist

@@ -162,16 +162,17 @@ void scatterParts(const Volume* whole, Volume& part, const DistributedVolume& dv
 
 namespace {
 
-DistributedVolume fromMapped(const MpiSession& s, const FlippedView& view, int ghost,
+DistributedVolume fromMapped(const MpiSession& s, const OrientedView& view, int ghost,
                              const std::string& wholeIs) {
   const Volume& whole = view.voxels;
   MPI_Comm comm = dist::commOf(s);
   DistributedVolume dv;
   takeGeometry(dv, whole);
+  dv.whole = view.loadedDims();  // the file's voxels may be stored in another axis order
   const dist::PartBox box = planPart(dv, s, ghost);
   auto part = std::make_shared<Volume>(collectively(comm, [&] {
     injectedFailure(s.rank(), whole.source);
-    return dist::copyPart(whole, box, view.flip);
+    return dist::copyPart(view, box);
   }));
   reduceValues(dv, *part, comm);
   dv.part = part;
@@ -216,7 +217,7 @@ DistributedVolume fromRoot(const MpiSession& s, const std::function<Volume()>& l
 DistributedVolume distributeVolume(const MpiSession& s, const PartReaders& readers, int ghost) {
   std::string refusal = "no memory-mapped view of it";
   if (readers.mapWhole) {
-    std::optional<FlippedView> whole;
+    std::optional<OrientedView> whole;
     try {
       whole = collectively(dist::commOf(s), readers.mapWhole);
     } catch (const Error& e) {

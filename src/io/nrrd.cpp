@@ -3,6 +3,7 @@
 // directions with a space origin.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <vector>
 
@@ -600,6 +601,85 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
     progressBase += part.file->size();
   }
   return builder.finish();
+}
+
+namespace {
+
+std::optional<VoxelType> inPlaceType(StoredType stored) {
+  for (VoxelType t : {VoxelType::U8, VoxelType::U16, VoxelType::I16, VoxelType::F32}) {
+    if (storedFromVoxel(t) == stored) return t;
+  }
+  return std::nullopt;
+}
+
+// Where raw voxels of `bytes` bytes start in the data file: after the attached header, or at
+// byte skip (-1: they end the file).
+uint64_t dataOffset(const NrrdHeader& h, const std::string& path, const std::string& dataPath,
+                    uint64_t bytes) {
+  uint64_t offset = h.detached ? 0 : uint64_t(h.headerEnd);
+  if (!h.detached && !h.blankLineFound) {
+    throwBadInput(path, "header", "a blank line before the attached data",
+                  "the file ending in the header");
+  }
+  if (h.byteSkip >= 0) return offset + uint64_t(h.byteSkip);
+  std::error_code ec;
+  const uint64_t size = std::filesystem::file_size(dataPath, ec);
+  if (ec || size < bytes) {
+    throwBadInput(dataPath, "file size", "at least " + std::to_string(bytes) + " bytes",
+                  ec ? ec.message() : std::to_string(size));
+  }
+  return size - bytes;
+}
+
+}  // namespace
+
+InPlaceVoxels nrrdInPlace(const std::string& path, bool allowReorient) {
+  LoadOptions options;
+  options.progress = false;
+  std::vector<std::string> notes;  // not printed: every rank of a distributed job maps the file
+  options.notes = &notes;
+  const LoadContext ctx(options, path);
+  const auto head = MappedFile::openPrefix(path, kMaxHeaderBytes);
+  const NrrdHeader h = parseNrrdHeader(asText(head->bytes()), path);
+  const NrrdLayout layout = layoutOf(h, path);
+  if (layout.steps > 1) {
+    throwBadInput(path, "sizes", "one 3-D volume (to map in place)",
+                  std::to_string(layout.steps) + " time steps");
+  }
+  if (h.encoding != NrrdHeader::Encoding::Raw) {
+    throwBadInput(path, "encoding", "raw (to map in place; load other encodings normally)",
+                  h.encoding == NrrdHeader::Encoding::Gzip ? "gzip" : "text");
+  }
+  const VolumeSpec spec = specOf(h, layout, path);
+  const std::optional<VoxelType> type = inPlaceType(spec.stored);
+  if (!type) {
+    throwBadInput(path, "type", "uchar, ushort, short or float (to map in place)",
+                  std::string(storedName(spec.stored)));
+  }
+  if (voxelSize(*type) > 1 && spec.endian == Endian::Big) {
+    throwBadInput(path, "endian",
+                  "little (big-endian data needs a byte swap: load it without mapping)", "big");
+  }
+  if (h.lineSkip != 0) {
+    throwBadInput(path, "line skip", "0 (to map in place)", std::to_string(h.lineSkip));
+  }
+  if (h.dataFiles.size() > 1) {
+    throwBadInput(path, "data file", "a single file (to map in place)",
+                  std::to_string(h.dataFiles.size()) + " files");
+  }
+  const Dims& d = spec.geometry.dims;
+  const int64_t dims[3] = {d.x, d.y, d.z};
+  checkDims(path, "sizes", dims, 3);
+  const Placement pl = placeAxisAligned(spec.geometry, path, layout.geometry.spacingField);
+  if (!allowReorient && !pl.map.identity()) {
+    throwBadInput(path, "space directions",
+                  "axes along L, P, S with positive spacings (to map in place; the loader "
+                  "reorients the rest)",
+                  describeReorientation(spec.geometry, pl.map));
+  }
+  const std::string dataPath = h.detached ? ctx.resolve(h.dataFiles[0], "data file") : path;
+  const uint64_t bytes = uint64_t(d.count()) * voxelSize(*type);
+  return InPlaceVoxels{dataPath, dataOffset(h, path, dataPath, bytes), d, *type, pl};
 }
 
 std::optional<TimeStepLayout> probeNrrdSteps(std::span<const std::byte> header, uint64_t fileSize,

@@ -8,11 +8,25 @@
 
 #include "io/load_context.h"
 #include "io/mapped_file.h"
+#include "io/placement.h"
 #include "volcast/volume.h"
 
 namespace volcast::io {
 
 Volume readNrrd(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
+
+// Where an uncompressed file's voxels lie, when the loader would use them as stored (u8, u16,
+// i16 or f32, little-endian or one byte, unscaled, one 3-D volume in one data file), up to a
+// reorientation (placement.map) when allowReorient. BadInput naming the field that prevents it.
+// mapNrrdVolume/mapNrrdOriented and mapNiftiVolume/mapNiftiOriented map them.
+struct InPlaceVoxels {
+  std::string dataPath;  // the file holding the voxels (a detached NRRD's data file)
+  uint64_t offset = 0;   // where they start in it (not checked against its size)
+  Dims stored;           // the file's dims, x fastest
+  VoxelType type = VoxelType::U8;
+  Placement placement;  // the loaded volume's dims and geometry; the file axes' map to them
+};
+InPlaceVoxels nrrdInPlace(const std::string& path, bool allowReorient);
 Volume readMetaImage(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
 Volume readVtkLegacy(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
 Volume readVti(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
@@ -28,18 +42,8 @@ Volume readRawWith(const std::shared_ptr<MappedFile>& file, const RawParams& p,
 
 // Optional libraries (available when their VOLCAST_WITH_* is defined).
 Volume readNifti(const std::shared_ptr<MappedFile>& file, const LoadContext& ctx);
-// Where an uncompressed single-file 3-D NIfTI's voxels lie, when the loader would use them as
-// stored, up to flips of its axes when allowFlips (mapNiftiVolume, mapNiftiFlipped map them):
-// BadInput naming the field that prevents it. Geometry: the loaded volume's.
-struct InPlaceVoxels {
-  uint64_t offset = 0;
-  Dims dims;
-  VoxelType type = VoxelType::U8;
-  std::array<float, 3> spacing{1, 1, 1}, origin{0, 0, 0};
-  std::array<float, 9> direction{1, 0, 0, 0, 1, 0, 0, 0, 1};
-  std::array<bool, 3> flip{false, false, false};  // the loader reverses these file axes
-};
-InPlaceVoxels niftiInPlace(const std::string& path, bool allowFlips);
+InPlaceVoxels niftiInPlace(const std::string& path, bool allowReorient);
+
 // A folder, one file of a series (its folder's series is read), or a .zip of DICOM files.
 Volume readDicom(const std::string& path, const LoadContext& ctx);
 Volume readDicomZip(const std::shared_ptr<MappedFile>& zip, const LoadContext& ctx);

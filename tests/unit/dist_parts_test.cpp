@@ -4,6 +4,7 @@
 // process's exactly. The MPI + IceT runs of the same are tests/mpi (ctest label mpi).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -171,38 +172,49 @@ TEST(DistParts, EarlyTerminationDiffersByAtMostOneMinusTheThreshold) {
   }
 }
 
-// A file the loader flips (a RAS NIfTI) is read in ranges through a FlippedView: the part copied
-// from the stored voxels with the flips is the part of the loaded (flipped) volume.
-TEST(DistParts, AFlippedViewCopiesTheLoadedVolumesParts) {
+// A file the loader reorients (a RAS or sagittal NIfTI, a RAS NRRD) is read in ranges through
+// an OrientedView: the part copied from the stored voxels is the part of the loaded volume. The
+// loaded volume here is built forwards (stored voxel i goes to loaded index loadedAxis, flip),
+// as the loader's VoxelWriter does; copyPart walks the other way.
+TEST(DistParts, AnOrientedViewCopiesTheLoadedVolumesParts) {
   const uint32_t seed = testing::testSeed();
   std::mt19937 rng(seed);
-  const Dims dims{11, 7, 5};
-  const Volume stored = testing::randomVolume(dims, VoxelType::U16, seed, 0, 65535);
-  for (int f = 0; f < 8; ++f) {
-    const std::array<bool, 3> flip{bool(f & 1), bool(f & 2), bool(f & 4)};
-    Volume loaded = Volume::allocate(dims, VoxelType::U16);
-    auto* out = loaded.mutableAs<uint16_t>();
-    for (int64_t z = 0; z < dims.z; ++z)
-      for (int64_t y = 0; y < dims.y; ++y)
-        for (int64_t x = 0; x < dims.x; ++x) {
-          const int64_t sx = flip[0] ? dims.x - 1 - x : x, sy = flip[1] ? dims.y - 1 - y : y;
-          const int64_t sz = flip[2] ? dims.z - 1 - z : z;
-          out[(z * dims.y + y) * dims.x + x] = uint16_t(stored.valueAt(sx, sy, sz));
+  const int64_t n[3] = {11, 7, 5};
+  OrientedView view(testing::randomVolume({n[0], n[1], n[2]}, VoxelType::U16, seed, 0, 65535));
+  std::array<int, 3> perm{0, 1, 2};
+  do {
+    for (int f = 0; f < 8; ++f) {
+      view.loadedAxis = perm;
+      view.flip = {bool(f & 1), bool(f & 2), bool(f & 4)};
+      const Dims ld = view.loadedDims();
+      Volume loaded = Volume::allocate(ld, VoxelType::U16);
+      auto* out = loaded.mutableAs<uint16_t>();
+      for (int64_t k = 0; k < n[2]; ++k)
+        for (int64_t j = 0; j < n[1]; ++j)
+          for (int64_t i = 0; i < n[0]; ++i) {
+            const int64_t at[3] = {i, j, k};
+            int64_t l[3];
+            for (size_t a = 0; a < 3; ++a)
+              l[perm[a]] = view.flip[a] ? n[a] - 1 - at[a] : at[a];
+            out[(l[2] * ld.y + l[1]) * ld.x + l[0]] = uint16_t(view.voxels.valueAt(i, j, k));
+          }
+      const int64_t ln[3] = {ld.x, ld.y, ld.z};
+      for (int trial = 0; trial < 10; ++trial) {
+        dist::PartBox box;
+        int64_t size[3];
+        for (size_t a = 0; a < 3; ++a) {
+          box.offset[a] = int64_t(rng() % uint32_t(ln[a]));
+          size[a] = 1 + int64_t(rng() % uint32_t(ln[a] - box.offset[a]));
         }
-    for (int trial = 0; trial < 20; ++trial) {
-      dist::PartBox box;
-      const int64_t n[3] = {dims.x, dims.y, dims.z};
-      int64_t size[3];
-      for (size_t a = 0; a < 3; ++a) {
-        box.offset[a] = int64_t(rng() % uint32_t(n[a]));
-        size[a] = 1 + int64_t(rng() % uint32_t(n[a] - box.offset[a]));
+        box.dims = {size[0], size[1], size[2]};
+        const Volume want = dist::copyPart(loaded, box), got = dist::copyPart(view, box);
+        ASSERT_EQ(got.dims(), want.dims());
+        ASSERT_EQ(std::memcmp(got.data(), want.data(), want.byteSize()), 0)
+            << "seed " << seed << " axes " << perm[0] << perm[1] << perm[2] << " flips " << f
+            << " trial " << trial;
       }
-      box.dims = {size[0], size[1], size[2]};
-      const Volume want = dist::copyPart(loaded, box), got = dist::copyPart(stored, box, flip);
-      ASSERT_EQ(std::memcmp(got.data(), want.data(), want.byteSize()), 0)
-          << "seed " << seed << " flips " << f << " trial " << trial;
     }
-  }
+  } while (std::next_permutation(perm.begin(), perm.end()));
 }
 
 TEST(DistParts, TooSmallAVolumeIsRefused) {

@@ -133,19 +133,27 @@ TEST(Nifti, UncompressedLpsFilesMapInPlaceAsTheyLoad) {
   iotest::writeBytes(dir.file("bare.nii"), bare.header() + data);
   EXPECT_EQ(std::memcmp(mapNiftiVolume(dir.file("bare.nii")).data(), v.data(), v.byteSize()), 0);
 
-  // A RAS file (the usual): the loader flips x and y, so it does not map as a Volume, but as a
-  // FlippedView whose flipped copy (the distributed parts') is the loaded volume.
-  Nifti1 rasFile = n;
+  // A RAS file (the usual) and a sagittal one: the loader flips x and y, or permutes the axes, so
+  // they do not map as a Volume, but as an OrientedView whose reoriented copy (the distributed
+  // parts') is the loaded volume.
   const float rasRows[12] = {0.8f, 0, 0, 10, 0, 1.5f, 0, 20, 0, 0, 2, 30};
-  std::memcpy(rasFile.srow, rasRows, sizeof rasRows);
-  iotest::writeBytes(dir.file("ras.nii"), rasFile.header() + data);
-  const Volume rasLoaded = iotest::load(dir.file("ras.nii"));
-  const FlippedView view = mapNiftiFlipped(dir.file("ras.nii"));
-  EXPECT_EQ(view.flip, (std::array<bool, 3>{true, true, false}));
-  EXPECT_EQ(view.voxels.origin, rasLoaded.origin);
-  EXPECT_EQ(view.voxels.direction, rasLoaded.direction);
-  const Volume copied = dist::copyPart(view.voxels, {{0, 0, 0}, rasLoaded.dims()}, view.flip);
-  EXPECT_EQ(std::memcmp(copied.data(), rasLoaded.data(), rasLoaded.byteSize()), 0);
+  // i -> A, j -> S, k -> L: the loader's x is the file's k, reversed (RAS x is R).
+  const float sagittalRows[12] = {0, 0, -2, 10, 0.8f, 0, 0, 20, 0, 1.5f, 0, 30};
+  for (const auto* rows : {rasRows, sagittalRows}) {
+    Nifti1 reoriented = n;
+    std::memcpy(reoriented.srow, rows, sizeof rasRows);
+    iotest::writeBytes(dir.file("reoriented.nii"), reoriented.header() + data);
+    const Volume want = iotest::load(dir.file("reoriented.nii"));
+    const OrientedView view = mapNiftiOriented(dir.file("reoriented.nii"));
+    EXPECT_FALSE(view.identity());
+    ASSERT_EQ(view.loadedDims(), want.dims());
+    EXPECT_EQ(view.voxels.spacing, want.spacing);
+    EXPECT_EQ(view.voxels.origin, want.origin);
+    EXPECT_EQ(view.voxels.direction, want.direction);
+    const Volume copied = dist::copyPart(view, {{0, 0, 0}, want.dims()});
+    EXPECT_EQ(std::memcmp(copied.data(), want.data(), want.byteSize()), 0) << "seed " << seed;
+  }
+  EXPECT_EQ(mapNiftiOriented(dir.file("reoriented.nii")).loadedAxis, (std::array<int, 3>{1, 2, 0}));
 
   const auto refused = [&](Nifti1 h, const std::string& payload, const std::string& field) {
     iotest::writeBytes(dir.file("r.nii"), h.header() + payload);

@@ -9,9 +9,12 @@
 
 #include "cpu/brick_host_renderer.h"
 #include "cpu/cpu_renderer.h"
+#include "dist/part_box.h"
 #include "model/frame_setup.h"
+#include "test_seed.h"
 #include "test_support.h"
 #include "volcast/error.h"
+#include "volcast/io.h"
 #include "volcast/mapped_volume.h"
 #include "volcast_testing/procedural.h"
 
@@ -89,7 +92,7 @@ TEST(OocMapped, NrrdFilesMapAttachedAndDetached) {
   writeBytes(data, std::string(8, 'z'), v.data(), v.byteSize());
   const std::string nhdr = testing::testOutputPath("ooc_mapped.nhdr");
   const std::string h2 =
-      "NRRD0004\ntype: float\ndimension: 3\nsizes: 9 6 4\nencoding: raw\n"
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 9 6 4\nencoding: raw\nendian: little\n"
       "spacings: 1 2 3\nbyte skip: 8\ndata file: ooc_mapped_data.raw\n";
   writeBytes(nhdr, h2, nullptr, 0);
   const Volume d = mapVolumeFile(nhdr, std::nullopt);
@@ -105,7 +108,9 @@ TEST(OocMapped, NrrdFilesMapAttachedAndDetached) {
       {"space directions: (-1,0,0) (0,1,0) (0,0,1)", "space directions"},
       {"sizes: 9 6 400", "file size"},
       {"data file: LIST", "data file"},
-      {"line skip: 2", "line skip"}};
+      {"line skip: 2", "line skip"},
+      {"endian: none", "endian"},  // the loader needs it for multi-byte raw data, so does the map
+      {"space: RAS", "space directions"}};  // the loader would flip x and y
   for (const auto& [field, named] : refusals) {
     std::string h = h2;
     const std::string key = field.substr(0, field.find(':') + 1);
@@ -127,6 +132,45 @@ TEST(OocMapped, NrrdFilesMapAttachedAndDetached) {
   writeBytes(nhdr, "PNG\n", nullptr, 0);
   EXPECT_THROW(mapNrrdVolume(nhdr), Error);
   EXPECT_THROW(mapVolumeFile(data, std::nullopt), Error);  // raw needs parameters
+}
+
+// The mapper reads the header with the loader's own parser: a frame the loader reorients (a RAS
+// space, flipped or permuted directions) is refused as a Volume, so --mmap never renders another
+// geometry than a load, and maps as an OrientedView whose reoriented copy (the distributed
+// parts') is the loaded volume.
+TEST(OocMapped, NrrdFramesTheLoaderReorientsMapAsOrientedViews) {
+  const uint32_t seed = testing::testSeed();
+  const Volume v = testing::randomVolume({9, 6, 4}, VoxelType::I16, seed, -3000, 3000);
+  const std::string data = testing::testOutputPath("ooc_oriented_data.raw");
+  writeBytes(data, "", v.data(), v.byteSize());
+  const std::string nhdr = testing::testOutputPath("ooc_oriented.nhdr");
+  const char* frames[] = {
+      "space: RAS\nspace directions: (0.5,0,0) (0,1.5,0) (0,0,2)\n",
+      "space: left-posterior-superior\nspace directions: (0,-1.5,0) (0,0,2) (0.5,0,0)\n",
+      "space: 3D-left-handed\nspace directions: (0,0,2) (0.5,0,0) (0,-1.5,0)\n",
+      "space: LAS\nspace directions: (-0.5,0,0) (0,1.5,0) (0,0,-2)\nspace origin: (1,2,3)\n"};
+  for (const char* frame : frames) {
+    writeBytes(nhdr,
+               std::string("NRRD0004\ntype: short\ndimension: 3\nsizes: 9 6 4\nencoding: raw\n"
+                           "endian: little\ndata file: ooc_oriented_data.raw\n") +
+                   frame,
+               nullptr, 0);
+    const Volume want = loadVolume(nhdr);
+    const OrientedView view = mapNrrdOriented(nhdr);
+    EXPECT_FALSE(view.identity()) << frame;
+    ASSERT_EQ(view.loadedDims(), want.dims()) << frame;
+    EXPECT_EQ(view.voxels.spacing, want.spacing) << frame;
+    EXPECT_EQ(view.voxels.origin, want.origin) << frame;
+    EXPECT_EQ(view.voxels.direction, want.direction) << frame;
+    EXPECT_TRUE(sameVoxels(dist::copyPart(view, {{0, 0, 0}, want.dims()}), want))
+        << frame << " seed " << seed;
+    try {
+      mapNrrdVolume(nhdr);
+      ADD_FAILURE() << frame << " mapped as a Volume";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("space directions"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(OocMapped, AMappedVolumeRendersAsTheLoadedOneBrickedOrNot) {

@@ -323,7 +323,7 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
   return b.finish();
 }
 
-InPlaceVoxels niftiInPlace(const std::string& path, bool allowFlips) {
+InPlaceVoxels niftiInPlace(const std::string& path, bool allowReorient) {
   LoadOptions options;
   options.progress = false;
   std::vector<std::string> notes;  // not printed: every rank of a distributed job maps the file
@@ -366,17 +366,12 @@ InPlaceVoxels niftiInPlace(const std::string& path, bool allowFlips) {
                   "big-endian");
   }
   const Placement pl = placeAxisAligned(spec.geometry, path);
-  const bool permuted = pl.map.outAxis != std::array<int, 3>{0, 1, 2};
-  if (permuted || (!allowFlips && !pl.map.identity())) {
+  if (!allowReorient && !pl.map.identity()) {
     throwBadInput(path, "orientation",
-                  allowFlips ? "index axes along L or R, P or A, S or I (to read in place; the "
-                               "loader permutes the rest)"
-                             : "index axes along L, P, S (to map in place; the loader reorients "
-                               "the rest)",
+                  "index axes along L, P, S (to map in place; the loader reorients the rest)",
                   describeReorientation(spec.geometry, pl.map));
   }
-  return InPlaceVoxels{
-      uint64_t(p.c.voxOffset), pl.dims, *type, pl.spacing, pl.origin, pl.direction, pl.map.flip};
+  return InPlaceVoxels{path, uint64_t(p.c.voxOffset), spec.geometry.dims, *type, pl};
 }
 
 std::optional<TimeStepLayout> probeNiftiSteps(std::span<const std::byte> header, uint64_t,
