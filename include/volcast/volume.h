@@ -40,6 +40,11 @@ class Volume {
   // overflows, or more bytes than maxBytes (default: the machine's physical memory).
   static Volume allocate(Dims dims, VoxelType type, const std::string& what = "volume",
                          std::optional<uint64_t> maxBytes = std::nullopt);
+  // allocate's checks, but the voxels are left as the allocator gives them: for a caller that
+  // writes every voxel before anything reads one (a copy, a receive). Zeroing a buffer about to
+  // be overwritten cost a third of a distributed part's read (docs/distributed.md, Reading).
+  static Volume allocateForOverwrite(Dims dims, VoxelType type, const std::string& what = "volume",
+                                     std::optional<uint64_t> maxBytes = std::nullopt);
   // Views voxels owned elsewhere (e.g. a memory-mapped file); owner keeps them alive.
   static Volume wrap(Dims dims, VoxelType type, std::shared_ptr<void> owner, std::byte* data);
   // Views voxels in CUDA device memory (e.g. a CuPy array's), x fastest and contiguous. Only the

@@ -32,26 +32,15 @@ VolumePart volumePartOf(const Brick& brick, const PartBox& box, Dims whole,
 
 namespace {
 
-// n voxels of kSize bytes, the i-th read at from + i * step voxels (step may be negative; a
-// constant size per call, so the copy inlines).
-template <std::size_t kSize>
-void gatherVoxels(std::byte* to, const std::byte* from, int64_t n, int64_t step) {
-  for (int64_t i = 0; i < n; ++i)
-    std::memcpy(to + size_t(i) * kSize, from + i * step * int64_t(kSize), kSize);
-}
-
-void gatherRow(std::byte* to, const std::byte* from, int64_t n, int64_t step, std::size_t size) {
-  if (step == 1) return (void)std::memcpy(to, from, size_t(n) * size);
-  if (size == 1) return gatherVoxels<1>(to, from, n, step);
-  if (size == 2) return gatherVoxels<2>(to, from, n, step);
-  gatherVoxels<4>(to, from, n, step);  // u8, u16/i16 and f32 are all there are
-}
-
 // Where loaded voxel (x, y, z) lies in the stored voxels: base + x*step[0] + y*step[1] +
 // z*step[2], in voxels.
 struct StoredWalk {
   int64_t base = 0;
   std::array<int64_t, 3> step{};
+  int64_t at(const PartBox& box, const int64_t (&p)[3]) const {
+    return base + (p[0] + box.offset[0]) * step[0] + (p[1] + box.offset[1]) * step[1] +
+           (p[2] + box.offset[2]) * step[2];
+  }
 };
 
 StoredWalk walkOf(const OrientedView& view) {
@@ -66,26 +55,81 @@ StoredWalk walkOf(const OrientedView& view) {
   return w;
 }
 
-}  // namespace
-
-Volume copyPart(const OrientedView& view, const PartBox& box) {
-  const Volume& whole = view.voxels;
-  Volume part = Volume::allocate(box.dims, whole.type(), whole.source + " (part)");
+// The part's rows are the file's rows (forwards or reversed): one row at a time.
+template <std::size_t kSize>
+void copyRows(std::byte* dst, const std::byte* src, const StoredWalk& w, const PartBox& box) {
   const Dims d = box.dims;
-  const size_t vs = voxelSize(whole.type());
-  const size_t rowBytes = size_t(d.x) * vs;
-  const StoredWalk w = walkOf(view);
-  const std::byte* src = whole.data();
-  std::byte* dst = part.mutableData();
   // Rows in parallel: for a mapped file, the page faults overlap.
 #pragma omp parallel for schedule(dynamic, 1)
   for (int64_t z = 0; z < d.z; ++z) {
     for (int64_t y = 0; y < d.y; ++y) {
-      const int64_t first = w.base + box.offset[0] * w.step[0] + (y + box.offset[1]) * w.step[1] +
-                            (z + box.offset[2]) * w.step[2];
-      gatherRow(dst + size_t(z * d.y + y) * rowBytes, src + first * int64_t(vs), d.x, w.step[0],
-                vs);
+      const int64_t p[3] = {0, y, z};
+      const std::byte* from = src + w.at(box, p) * int64_t(kSize);
+      std::byte* to = dst + (z * d.y + y) * d.x * int64_t(kSize);
+      if (w.step[0] == 1) {
+        std::memcpy(to, from, size_t(d.x) * kSize);
+        continue;
+      }
+      for (int64_t x = 0; x < d.x; ++x)  // reversed
+        std::memcpy(to + x * int64_t(kSize), from - x * int64_t(kSize), kSize);
     }
+  }
+}
+
+// The file's rows run along the part's axis c (1 or 2; a permuted file): a row-by-row gather
+// would read one voxel per cache line and page, so the copy goes in square tiles of (x, c), each
+// read along the file's rows and written along the part's.
+template <std::size_t kSize>
+void copyTiles(std::byte* dst, const std::byte* src, const StoredWalk& w, const PartBox& box,
+               int c) {
+  constexpr int64_t kTile = 16;
+  const int o = 3 - c;  // the third axis
+  const int64_t n[3] = {box.dims.x, box.dims.y, box.dims.z};
+  const int64_t dstStep[3] = {1, n[0], n[0] * n[1]};
+  const int64_t srcStep = w.step[size_t(c)];  // +-1
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int64_t po = 0; po < n[o]; ++po) {
+    for (int64_t x0 = 0; x0 < n[0]; x0 += kTile) {
+      for (int64_t c0 = 0; c0 < n[c]; c0 += kTile) {
+        const int64_t len = std::min(kTile, n[c] - c0);
+        for (int64_t x = x0; x < std::min(x0 + kTile, n[0]); ++x) {
+          int64_t p[3];
+          p[0] = x, p[o] = po, p[c] = c0;
+          const std::byte* from = src + w.at(box, p) * int64_t(kSize);
+          std::byte* to = dst + (p[0] + p[1] * dstStep[1] + p[2] * dstStep[2]) * int64_t(kSize);
+          for (int64_t i = 0; i < len; ++i)
+            std::memcpy(to + i * dstStep[c] * int64_t(kSize), from + i * srcStep * int64_t(kSize),
+                        kSize);
+        }
+      }
+    }
+  }
+}
+
+template <std::size_t kSize>
+void copyVoxels(std::byte* dst, const std::byte* src, const StoredWalk& w, const PartBox& box) {
+  if (w.step[0] == 1 || w.step[0] == -1) return copyRows<kSize>(dst, src, w, box);
+  copyTiles<kSize>(dst, src, w, box, w.step[1] == 1 || w.step[1] == -1 ? 1 : 2);
+}
+
+}  // namespace
+
+Volume copyPart(const OrientedView& view, const PartBox& box) {
+  const Volume& whole = view.voxels;
+  Volume part = Volume::allocateForOverwrite(box.dims, whole.type(), whole.source + " (part)");
+  const StoredWalk w = walkOf(view);
+  const std::byte* src = whole.data();
+  std::byte* dst = part.mutableData();
+  switch (voxelSize(whole.type())) {  // u8, u16/i16 and f32 are all there are
+    case 1:
+      copyVoxels<1>(dst, src, w, box);
+      break;
+    case 2:
+      copyVoxels<2>(dst, src, w, box);
+      break;
+    default:
+      copyVoxels<4>(dst, src, w, box);
+      break;
   }
   part.spacing = whole.spacing;
   part.direction = whole.direction;

@@ -197,7 +197,8 @@ DistributedVolume fromRoot(const MpiSession& s, const std::function<Volume()>& l
   auto part = std::make_shared<Volume>(collectively(comm, [&] {
     injectedFailure(s.rank(), dv.source);
     if (s.rank() == 0) return dist::copyPart(whole, box);
-    Volume p = Volume::allocate(box.dims, dv.type, dv.source + " (part)");
+    // every voxel comes in scatterParts
+    Volume p = Volume::allocateForOverwrite(box.dims, dv.type, dv.source + " (part)");
     p.spacing = dv.spacing;
     p.direction = dv.direction;
     p.source = dv.source;

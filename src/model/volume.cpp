@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "core/voxel_format.h"
@@ -44,6 +45,13 @@ uint64_t physicalMemoryBytes() noexcept {
 
 Volume Volume::allocate(Dims dims, VoxelType type, const std::string& what,
                         std::optional<uint64_t> maxBytes) {
+  Volume v = allocateForOverwrite(dims, type, what, maxBytes);
+  std::memset(v.mutableData(), 0, v.byteSize());
+  return v;
+}
+
+Volume Volume::allocateForOverwrite(Dims dims, VoxelType type, const std::string& what,
+                                    std::optional<uint64_t> maxBytes) {
   auto str = [](const Dims& d) {
     return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
   };
@@ -68,7 +76,7 @@ Volume Volume::allocate(Dims dims, VoxelType type, const std::string& what,
   Volume v;
   v.dims_ = dims;
   v.type_ = type;
-  auto buffer = std::shared_ptr<std::byte[]>(new std::byte[uint64_t(bytes)]());
+  auto buffer = std::shared_ptr<std::byte[]>(new std::byte[uint64_t(bytes)]);
   v.data_ = buffer.get();
   v.owner_ = std::move(buffer);
   v.source = what;

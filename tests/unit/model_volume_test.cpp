@@ -1,7 +1,9 @@
 // Volume and RenderOptions: refusals before allocating, value ranges, NaN/Inf handling, limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "volcast/error.h"
@@ -69,6 +71,32 @@ TEST(ModelVolume, OverflowingOrHugeDimsAreRefusedBeforeAllocating) {
   EXPECT_TRUE(contains(m, "below 2^31")) << m;
   // And a sane one just under a cap works.
   EXPECT_EQ(Volume::allocate({100, 100, 100}, VoxelType::U16, "ok", 2000000).byteSize(), 2000000u);
+}
+
+// allocate zeroes even memory the allocator hands back dirty (32 KiB: under malloc's mmap
+// threshold, so the freed block is reused); allocateForOverwrite refuses what allocate refuses.
+TEST(ModelVolume, AllocateZeroesAndAllocateForOverwriteRefusesTheSame) {
+  for (int round = 0; round < 4; ++round) {
+    {
+      Volume dirty = Volume::allocateForOverwrite({32, 32, 32}, VoxelType::U8, "dirty");
+      std::memset(dirty.mutableData(), 0xAB, dirty.byteSize());
+    }
+    const Volume v = Volume::allocate({32, 32, 32}, VoxelType::U8, "clean");
+    const auto* p = v.as<uint8_t>();
+    EXPECT_TRUE(std::all_of(p, p + v.voxelCount(), [](uint8_t x) { return x == 0; }));
+  }
+  std::string m = errorOf(
+      [&] {
+        Volume::allocateForOverwrite({0, 4, 4}, VoxelType::U8, "part");
+      },
+      ErrorKind::BadInput);
+  EXPECT_TRUE(contains(m, "part: dimensions: expected three positive sizes")) << m;
+  m = errorOf(
+      [&] {
+        Volume::allocateForOverwrite({100, 100, 100}, VoxelType::U16, "cap", 1999999);
+      },
+      ErrorKind::BadInput);
+  EXPECT_TRUE(contains(m, "at most 1999999 bytes")) << m;
 }
 
 TEST(ModelVolume, ValueRangeIgnoresNonFiniteValuesAndReplaceCountsThem) {
