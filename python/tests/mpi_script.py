@@ -95,6 +95,11 @@ def case_halves(out_prefix, seed):
     from mpi4py import MPI
 
     world = MPI.COMM_WORLD
+    try:  # what a rank in none of a split's groups holds
+        volcast.MpiSession(MPI.COMM_NULL)
+        raise AssertionError("a session on MPI.COMM_NULL was made")
+    except ValueError as e:
+        assert "MPI_COMM_NULL" in str(e), e
     color = world.Get_rank() % 2
     group = world.Split(color, world.Get_rank())
     mpi = volcast.MpiSession(group)

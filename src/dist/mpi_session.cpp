@@ -59,6 +59,13 @@ MpiSession::MpiSession(MpiCommunicator comm) : impl_(std::make_unique<Impl>()) {
                 "MpiSession(communicator): the communicator is MPI_COMM_NULL "
                 "(this rank is in none of the split's groups)");
   }
+  int inter = 0;
+  MPI_Comm_test_inter(from, &inter);
+  if (inter) {
+    throw Error(ErrorKind::Usage,
+                "MpiSession(communicator): an intercommunicator; volcast needs "
+                "one group of ranks (an intracommunicator)");
+  }
   join(*impl_, from);
 }
 
