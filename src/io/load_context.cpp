@@ -12,6 +12,15 @@ LoadContext::LoadContext(const LoadOptions& o, std::string file)
       baseDir(std::filesystem::path(path).parent_path()),
       maxBytes(o.maxBytes.value_or(physicalMemoryBytes())) {}
 
+SilentContext::SilentContext(const std::string& file)
+    : options([this] {
+        LoadOptions o;
+        o.progress = false;
+        o.notes = &notes;
+        return o;
+      }()),
+      ctx(options, file) {}
+
 void LoadContext::note(const std::string& text) const {
   const std::string line = path.empty() ? text : path + ": " + text;
   if (options.notes) {

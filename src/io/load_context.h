@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "io/mapped_file.h"
 #include "io/progress.h"
@@ -32,6 +33,17 @@ struct LoadContext {
   std::shared_ptr<MappedFile> open(const std::string& file, const std::string& field) const;
   // resolve + open, for a detached data file named in a header field; errors name the header.
   std::shared_ptr<MappedFile> openDetached(const std::string& name, const std::string& field) const;
+};
+
+// A context that prints nothing (no progress bar; notes kept in `notes`): for the in-place
+// mappers (nrrdInPlace, niftiInPlace), which every rank of a distributed job runs on one file.
+struct SilentContext {
+  explicit SilentContext(const std::string& file);
+  SilentContext(const SilentContext&) = delete;
+  SilentContext& operator=(const SilentContext&) = delete;
+  std::vector<std::string> notes;
+  LoadOptions options;
+  LoadContext ctx;
 };
 
 // The bytes of all the parts' files (anything with a MappedFile `file`): one progress bar

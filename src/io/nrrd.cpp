@@ -634,11 +634,8 @@ uint64_t dataOffset(const NrrdHeader& h, const std::string& path, const std::str
 }  // namespace
 
 InPlaceVoxels nrrdInPlace(const std::string& path, bool allowReorient) {
-  LoadOptions options;
-  options.progress = false;
-  std::vector<std::string> notes;  // not printed: every rank of a distributed job maps the file
-  options.notes = &notes;
-  const LoadContext ctx(options, path);
+  const SilentContext silent(path);
+  const LoadContext& ctx = silent.ctx;
   const auto head = MappedFile::openPrefix(path, kMaxHeaderBytes);
   const NrrdHeader h = parseNrrdHeader(asText(head->bytes()), path);
   const NrrdLayout layout = layoutOf(h, path);

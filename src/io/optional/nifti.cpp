@@ -324,11 +324,8 @@ Volume readNifti(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
 }
 
 InPlaceVoxels niftiInPlace(const std::string& path, bool allowReorient) {
-  LoadOptions options;
-  options.progress = false;
-  std::vector<std::string> notes;  // not printed: every rank of a distributed job maps the file
-  options.notes = &notes;
-  const LoadContext ctx(options, path);
+  const SilentContext silent(path);
+  const LoadContext& ctx = silent.ctx;
   const auto head = MappedFile::openPrefix(path, 540);
   if (isGzip(head->bytes())) {
     throwBadInput(path, "encoding", "uncompressed .nii (to map in place; load .nii.gz normally)",
