@@ -1,6 +1,7 @@
 // `mpirun --oversubscribe -np N volcast render ...` against the single-process image, N = 1, 2,
 // 3, 4, 8 on the CPU backend, in every mode, cameras outside and inside the volume; the parts
-// read in ranges (raw, NRRD) and sent by rank 0 (gzip NRRD); the faults (a rank that cannot read
+// read in ranges (raw, NRRD, a RAS NRRD the loader reorients) and sent by rank 0 (gzip NRRD);
+// the faults (a rank that cannot read
 // its part, a volume smaller than the rank count). Run by .ci/steps/mpi.sh (ctest label mpi).
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -95,6 +96,28 @@ TEST(MpiRender, RandomVolumeReadInRangesEveryModeAndRankCount) {
       expectSameAsSingleProcess(f.raw + " " + f.rawFlags, kCommon + " " + mode[1] + " " + cam[1],
                                 std::string("random-") + mode[0] + "-" + cam[0], {1, 2, 3, 4, 8});
     }
+  }
+}
+
+// The same voxels under a detached NRRD header in RAS space whose index axes run along A, I and L:
+// the loader permutes and flips them; every rank still reads its part in ranges (OrientedView).
+TEST(MpiRender, ASagittalRasNrrdIsReadInRangesReoriented) {
+  const RandomFiles& f = randomFiles();
+  const std::string nhdr = out("sagittal-ras.nhdr");
+  FILE* h = std::fopen(nhdr.c_str(), "wb");
+  const std::string header =
+      "NRRD0004\ntype: uint8\ndimension: 3\nspace: right-anterior-superior\nsizes: 37 29 23\n"
+      "space directions: (0,1.2,0) (0,0,-0.9) (-1,0,0)\nencoding: raw\ndata file: " +
+      fs::path(f.raw).filename().string() + "\n";
+  std::fputs(header.c_str(), h);
+  std::fclose(h);
+  const auto r =
+      runCommand(mpirun(3) + cli() + " render " + nhdr + kCommon + " -o " + out("sagittal.exr"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output.find("rank 0 read"), std::string::npos) << r.output;
+  for (const auto& mode : {kModes[0], kModes[3]}) {
+    expectSameAsSingleProcess(nhdr, kCommon + " " + mode[1] + " --camera 30,20",
+                              std::string("sagittal-") + mode[0], {2, 4});
   }
 }
 
