@@ -1,8 +1,8 @@
 // `mpirun --oversubscribe -np N volcast render ...` against the single-process image, N = 1, 2,
 // 3, 4, 8 on the CPU backend, in every mode, cameras outside and inside the volume; the parts
 // read in ranges (raw, NRRD, a RAS NRRD the loader reorients) and sent by rank 0 (gzip NRRD);
-// the faults (a rank that cannot read
-// its part, a volume smaller than the rank count). Run by .ci/steps/mpi.sh (ctest label mpi).
+// the faults (a rank that cannot read its part, a volume smaller than the rank count). Run by
+// .ci/steps/mpi.sh (ctest label mpi).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
