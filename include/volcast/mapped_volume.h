@@ -1,13 +1,14 @@
-// Volumes larger than host memory: a raw or NRRD file's voxels memory-mapped read-only and
-// wrapped as a Volume without reading them. The kernel brings pages in when something reads
+// Volumes larger than host memory: a raw, NRRD or NIfTI file's voxels memory-mapped read-only
+// and wrapped as a Volume without reading them. The kernel brings pages in when something reads
 // them (a brick being packed for the GPU, the octree built once) and may drop them again, so the
 // file can be larger than RAM. A read-only shared mapping is never charged against the memory
 // commit limit (a private writable one is, and fails for files larger than RAM + swap).
 //
 // Only what can be used in place maps: raw encoding; u8, u16, i16 or f32 voxels; little-endian
-// (or one-byte) data; voxels starting at an offset aligned to their size; for NRRD, axis-aligned
-// space directions with positive spacings. Anything else is refused with a message naming the
-// field (load the file normally instead). The volume must not be written to.
+// (or one-byte) data; voxels starting at an offset aligned to their size; index axes the loader
+// keeps as they are (L, P, S; headers are read with the loader's own parsers). Anything else is
+// refused with a message naming the field (load the file normally instead). The volume must not
+// be written to.
 #pragma once
 
 #include <array>
