@@ -50,7 +50,7 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
   int rank() const noexcept;
   int size() const noexcept;
-  int localRank() const noexcept;  // among the ranks on this host
+  int localRank() const noexcept;  // among the session's ranks on this host (GPU binding)
   int localSize() const noexcept;
   struct Impl;
   Impl& impl() const noexcept { return *impl_; }
