@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include "core/voxel_format.h"
 #include "volcast/error.h"
@@ -108,6 +109,34 @@ void forEach(const Volume& v, F&& f) {
   for (uint64_t i = 0; i < n; ++i)
     f(p[i]);
 }
+// The finite values' minimum and maximum (min > max when there is none). Branch-free, in
+// kLanes independent lanes, so the compiler keeps them in vector registers: the one-lane loop
+// with a branch for NaN/Inf ran at ~2 GB/s.
+template <class T>
+std::pair<T, T> finiteMinMax(const T* p, uint64_t n) {
+  constexpr int kLanes = 16;
+  constexpr T kBig = std::numeric_limits<T>::max(), kInf = std::numeric_limits<T>::infinity();
+  T lo[kLanes], hi[kLanes];
+  for (int j = 0; j < kLanes; ++j)
+    lo[j] = kInf, hi[j] = -kInf;
+  auto take = [&](int j, T x) {
+    const bool finite = x >= -kBig && x <= kBig;  // false for NaN and +-Inf
+    const T forMin = finite ? x : kInf, forMax = finite ? x : -kInf;
+    lo[j] = forMin < lo[j] ? forMin : lo[j];
+    hi[j] = forMax > hi[j] ? forMax : hi[j];
+  };
+  uint64_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (int j = 0; j < kLanes; ++j)
+      take(j, p[i + uint64_t(j)]);
+  for (int j = 0; i < n; ++i, ++j)
+    take(j, p[i]);
+  T mn = kInf, mx = -kInf;
+  for (int j = 0; j < kLanes; ++j)
+    mn = lo[j] < mn ? lo[j] : mn, mx = hi[j] > mx ? hi[j] : mx;
+  return {mn, mx};
+}
+
 }  // namespace
 
 double Volume::valueAt(int64_t x, int64_t y, int64_t z) const noexcept {
@@ -121,11 +150,13 @@ ValueRange Volume::valueRange() const {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   visitVoxelType(type_, [&](auto tag) {
     using T = decltype(tag);
+    if constexpr (std::is_floating_point_v<T>) {
+      const auto [mn, mx] = finiteMinMax(as<T>(), voxelCount());
+      if (mn <= mx) lo = double(mn), hi = double(mx);
+      return;
+    }
     T mn = std::numeric_limits<T>::max(), mx = std::numeric_limits<T>::lowest();
     forEach<T>(*this, [&](T x) {
-      if constexpr (std::is_floating_point_v<T>) {
-        if (!std::isfinite(x)) return;
-      }
       mn = x < mn ? x : mn;
       mx = x > mx ? x : mx;
     });

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 
+#include "test_seed.h"
 #include "volcast/error.h"
 #include "volcast/render_options.h"
 #include "volcast/volume.h"
@@ -116,6 +118,37 @@ TEST(ModelVolume, ValueRangeIgnoresNonFiniteValuesAndReplaceCountsThem) {
   EXPECT_EQ(p[3], lo2);
   EXPECT_EQ(p[40], lo2);
   EXPECT_EQ(v.replaceNonFinite(), 0u);
+}
+
+// The float range runs in 16 lanes: sizes around multiples of 16 (the tail), the extremes and the
+// NaN/Inf anywhere (the tail included), FLT_MAX kept, and a volume with no finite value.
+TEST(ModelVolume, FloatRangesAreExactWhereverTheExtremesAndNonFiniteValuesFall) {
+  const uint32_t seed = testing::testSeed();
+  std::mt19937 rng(seed);
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  for (int64_t nx : {1, 15, 16, 17, 33, 100}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      Volume v = testing::randomVolume({nx, 3, 1}, VoxelType::F32, rng(), -3.0, 5.0);
+      float* p = v.mutableAs<float>();
+      const auto n = uint32_t(v.voxelCount());
+      p[rng() % n] = kNaN;
+      p[rng() % n] = (rng() & 1) ? INFINITY : -INFINITY;
+      if (trial % 4 == 0) p[rng() % n] = std::numeric_limits<float>::max();
+      if (trial % 4 == 1) p[rng() % n] = -std::numeric_limits<float>::max();
+      float lo = INFINITY, hi = -INFINITY;
+      for (uint32_t i = 0; i < n; ++i) {
+        if (std::isfinite(p[i])) lo = std::min(lo, p[i]), hi = std::max(hi, p[i]);
+      }
+      const ValueRange r = v.valueRange();
+      if (!(lo <= hi)) lo = hi = 0;  // every voxel NaN/Inf (nx 1)
+      EXPECT_EQ(r.min, double(lo)) << "seed " << seed << " nx " << nx << " trial " << trial;
+      EXPECT_EQ(r.max, double(hi)) << "seed " << seed << " nx " << nx << " trial " << trial;
+    }
+  }
+  Volume none = Volume::allocate({5, 4, 1}, VoxelType::F32);
+  std::fill_n(none.mutableAs<float>(), 20, kNaN);
+  EXPECT_EQ(none.valueRange().min, 0.0);
+  EXPECT_EQ(none.valueRange().max, 0.0);
 }
 
 TEST(ModelVolume, IntegerVolumesHaveExactRangesAndScales) {
