@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "volcast/voxel_visit.h"
+
 namespace volcast::dist {
 
 PartBox partBoxOf(const Brick& brick, Dims whole, int ghost) {
@@ -120,17 +122,7 @@ Volume copyPart(const OrientedView& view, const PartBox& box) {
   const StoredWalk w = walkOf(view);
   const std::byte* src = whole.data();
   std::byte* dst = part.mutableData();
-  switch (voxelSize(whole.type())) {  // u8, u16/i16 and f32 are all there are
-    case 1:
-      copyVoxels<1>(dst, src, w, box);
-      break;
-    case 2:
-      copyVoxels<2>(dst, src, w, box);
-      break;
-    default:
-      copyVoxels<4>(dst, src, w, box);
-      break;
-  }
+  visitVoxelType(whole.type(), [&](auto tag) { copyVoxels<sizeof(tag)>(dst, src, w, box); });
   part.spacing = whole.spacing;
   part.direction = whole.direction;
   for (size_t a = 0; a < 3; ++a)

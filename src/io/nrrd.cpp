@@ -605,13 +605,6 @@ Volume readNrrd(const std::shared_ptr<MappedFile>& f, const LoadContext& ctx) {
 
 namespace {
 
-std::optional<VoxelType> inPlaceType(StoredType stored) {
-  for (VoxelType t : {VoxelType::U8, VoxelType::U16, VoxelType::I16, VoxelType::F32}) {
-    if (storedFromVoxel(t) == stored) return t;
-  }
-  return std::nullopt;
-}
-
 // Where raw voxels of `bytes` bytes start in the data file: after the attached header, or at
 // byte skip (-1: they end the file).
 uint64_t dataOffset(const NrrdHeader& h, const std::string& path, const std::string& dataPath,
@@ -648,15 +641,9 @@ InPlaceVoxels nrrdInPlace(const std::string& path, bool allowReorient) {
                   h.encoding == NrrdHeader::Encoding::Gzip ? "gzip" : "text");
   }
   const VolumeSpec spec = specOf(h, layout, path);
-  const std::optional<VoxelType> type = inPlaceType(spec.stored);
-  if (!type) {
-    throwBadInput(path, "type", "uchar, ushort, short or float (to map in place)",
-                  std::string(storedName(spec.stored)));
-  }
-  if (voxelSize(*type) > 1 && spec.endian == Endian::Big) {
-    throwBadInput(path, "endian",
-                  "little (big-endian data needs a byte swap: load it without mapping)", "big");
-  }
+  const auto [type, pl] =
+      checkInPlace(spec, path, {"type", "endian", "space directions", layout.geometry.spacingField},
+                   allowReorient);
   if (h.lineSkip != 0) {
     throwBadInput(path, "line skip", "0 (to map in place)", std::to_string(h.lineSkip));
   }
@@ -667,16 +654,9 @@ InPlaceVoxels nrrdInPlace(const std::string& path, bool allowReorient) {
   const Dims& d = spec.geometry.dims;
   const int64_t dims[3] = {d.x, d.y, d.z};
   checkDims(path, "sizes", dims, 3);
-  const Placement pl = placeAxisAligned(spec.geometry, path, layout.geometry.spacingField);
-  if (!allowReorient && !pl.map.identity()) {
-    throwBadInput(path, "space directions",
-                  "axes along L, P, S with positive spacings (to map in place; the loader "
-                  "reorients the rest)",
-                  describeReorientation(spec.geometry, pl.map));
-  }
   const std::string dataPath = h.detached ? ctx.resolve(h.dataFiles[0], "data file") : path;
-  const uint64_t bytes = uint64_t(d.count()) * voxelSize(*type);
-  return InPlaceVoxels{dataPath, dataOffset(h, path, dataPath, bytes), d, *type, pl};
+  const uint64_t bytes = uint64_t(d.count()) * voxelSize(type);
+  return InPlaceVoxels{dataPath, dataOffset(h, path, dataPath, bytes), d, type, pl};
 }
 
 std::optional<TimeStepLayout> probeNrrdSteps(std::span<const std::byte> header, uint64_t fileSize,

@@ -96,4 +96,29 @@ std::optional<Volume> tryWrapMapped(const VolumeSpec& spec, const std::shared_pt
   return v;
 }
 
+std::pair<VoxelType, Placement> checkInPlace(const VolumeSpec& spec, const std::string& file,
+                                             const InPlaceFields& fields, bool allowReorient) {
+  std::optional<VoxelType> type;
+  for (VoxelType t : {VoxelType::U8, VoxelType::U16, VoxelType::I16, VoxelType::F32}) {
+    if (storedFromVoxel(t) == spec.stored) type = t;
+  }
+  if (!type) {
+    throwBadInput(file, fields.type, "8-bit or 16-bit integers or 32-bit floats (to map in place)",
+                  std::string(storedName(spec.stored)));
+  }
+  if (voxelSize(*type) > 1 && spec.endian == Endian::Big) {
+    throwBadInput(file, fields.endian,
+                  "little-endian (big-endian data needs a byte swap: load it without mapping)",
+                  "big-endian");
+  }
+  const Placement p = placeAxisAligned(spec.geometry, file, fields.directions);
+  if (!allowReorient && !p.map.identity()) {
+    throwBadInput(file, fields.orientation,
+                  "index axes along L, P, S with positive spacings (to map in place; the loader "
+                  "reorients the rest)",
+                  describeReorientation(spec.geometry, p.map));
+  }
+  return {*type, p};
+}
+
 }  // namespace volcast::io

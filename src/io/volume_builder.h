@@ -54,4 +54,15 @@ void checkDims(const std::string& file, const std::string& field, const int64_t*
 std::optional<Volume> tryWrapMapped(const VolumeSpec& spec, const std::shared_ptr<MappedFile>& f,
                                     uint64_t offset, const LoadContext& ctx);
 
+// What the in-place maps (nrrdInPlace, niftiInPlace) require of a parsed header, with the
+// format's own field names for the messages: voxels the renderer reads as stored (u8, u16, i16
+// or f32; one byte or little-endian) and, unless allowReorient, index axes the loader keeps. The
+// voxel type and the placement; BadInput naming the field otherwise.
+struct InPlaceFields {
+  std::string type, endian, orientation;
+  std::string directions;  // for placeAxisAligned's messages
+};
+std::pair<VoxelType, Placement> checkInPlace(const VolumeSpec& spec, const std::string& file,
+                                             const InPlaceFields& fields, bool allowReorient);
+
 }  // namespace volcast::io

@@ -349,26 +349,9 @@ InPlaceVoxels niftiInPlace(const std::string& path, bool allowReorient) {
                   std::to_string(spec.scaling.slope) + ", scl_inter " +
                       std::to_string(spec.scaling.intercept));
   }
-  std::optional<VoxelType> type;
-  for (VoxelType t : {VoxelType::U8, VoxelType::U16, VoxelType::I16, VoxelType::F32}) {
-    if (storedFromVoxel(t) == spec.stored) type = t;
-  }
-  if (!type) {
-    throwBadInput(path, "datatype", "uint8, uint16, int16 or float32 (to map in place)",
-                  std::string(storedName(spec.stored)));
-  }
-  if (voxelSize(*type) > 1 && spec.endian == Endian::Big) {
-    throwBadInput(path, "byte order",
-                  "little-endian (big-endian data needs a byte swap: load it without mapping)",
-                  "big-endian");
-  }
-  const Placement pl = placeAxisAligned(spec.geometry, path);
-  if (!allowReorient && !pl.map.identity()) {
-    throwBadInput(path, "orientation",
-                  "index axes along L, P, S (to map in place; the loader reorients the rest)",
-                  describeReorientation(spec.geometry, pl.map));
-  }
-  return InPlaceVoxels{path, uint64_t(p.c.voxOffset), spec.geometry.dims, *type, pl};
+  const auto [type, pl] = checkInPlace(
+      spec, path, {"datatype", "byte order", "orientation", "direction"}, allowReorient);
+  return InPlaceVoxels{path, uint64_t(p.c.voxOffset), spec.geometry.dims, type, pl};
 }
 
 std::optional<TimeStepLayout> probeNiftiSteps(std::span<const std::byte> header, uint64_t,
